@@ -198,9 +198,13 @@ void ConditionWorkspace::resize(int dofs, int basis_size) {
   s.resize(dofs, dofs);
   target.resize(dofs, dofs);
   innovation.resize(dofs);
-  s_llt = Eigen::LLT<Eigen::MatrixXd>(dofs);
-  target_llt = Eigen::LLT<Eigen::MatrixXd>(dofs);
-  target_ldlt = Eigen::LDLT<Eigen::MatrixXd>(dofs);
+  // Factorising the identity once sizes the factors' storage (so conditioning allocates nothing)
+  // and leaves each decomposition in a defined state; a merely size-constructed Eigen
+  // decomposition has an uninitialised `info`, which copying the workspace would read.
+  const Eigen::MatrixXd identity = Eigen::MatrixXd::Identity(dofs, dofs);
+  s_llt.compute(identity);
+  target_llt.compute(identity);
+  target_ldlt.compute(identity);
 }
 
 void ProMP::conditionJoint(double z, Derivative derivative, double duration_s,

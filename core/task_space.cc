@@ -22,8 +22,10 @@ void TaskSpaceWorkspace::resize(int dofs, int basis_size) {
   for (Eigen::MatrixXd* m : {&prior_cov, &prior_sqrt, &hessian, &sigma_q}) m->resize(dofs, dofs);
   jac.resize(3, dofs);
   jac_white.resize(3, dofs);
-  prior_llt = Eigen::LLT<Eigen::MatrixXd>(dofs);
-  hessian_llt = Eigen::LLT<Eigen::MatrixXd>(dofs);
+  // As in ConditionWorkspace::resize: sized storage and a defined `info` for copies.
+  const Eigen::MatrixXd identity = Eigen::MatrixXd::Identity(dofs, dofs);
+  prior_llt.compute(identity);
+  hessian_llt.compute(identity);
 }
 
 TaskSpaceGaussian taskSpaceDistribution(const ProMP& promp, const ForwardKinematics& fk, double z,
