@@ -51,6 +51,10 @@ class Experiment {
 
   virtual std::vector<MetricSpec> metrics() const = 0;
 
+  // The run's output directory (--out), set before prepare(). Runners that write files beside the
+  // results (e.g. a video of one episode) put them there; most ignore it.
+  virtual void setOutputDirectory(const std::string& dir) {}
+
   // Expensive per-cell set-up (training, building rigs). Runs once before the cell's trials.
   virtual void prepare(std::mt19937_64& rng) {}
 

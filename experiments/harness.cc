@@ -325,6 +325,7 @@ RunSummary runExperimentConfig(const RunOptions& options) {
     auto state = std::make_unique<CellState>();
     Params params(cell.params, "params");
     state->experiment = config.runner->factory(params);
+    state->experiment->setOutputDirectory(out);
     state->metrics = state->experiment->metrics();
     state->fingerprint = cellFingerprint(config, cell);
     if (options.resume && loadCell(cellPath(out, cell.index), state->fingerprint,

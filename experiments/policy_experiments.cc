@@ -10,14 +10,17 @@
 // streams come from `demo_seed`, not from the cell: every cell of a sweep trains the same ProMP
 // (table 2.3 uses one ProMP for all four cells).
 //
-// Vision: "geometric" observations are the ball centre at each 180 Hz camera frame plus isotropic
-// Gaussian noise, missing with probability miss_prob, replaced by a uniformly random point in the
-// ball's workspace with probability outlier_prob (a stand-in for the rendered / consensus
-// pipeline, which this runner does not wire yet).
+// Vision (`vision.mode`, experiments/policy_vision.h): truth_noise (the ball centre + noise),
+// geometric (the true centre projected into the world's cameras, pixel noise, missed and outlier
+// detections, consensus, tracker) or rendered (OSMesa frames, the trained detector, consensus,
+// tracker). Demonstrations are always segmented on truth_noise observations, so every vision mode
+// trains the same ProMP. `ball_class` (experiments/policy_safety.h) replaces the trials' gun by
+// balls no stroke should chase; demonstrations always use the `gun` section.
 //
 // Metrics per trial (one gun launch): hit_rate, success_rate and dangerous from sim/'s judge,
 // refused (the policy never moved: below the likelihood threshold or no plan), plan_ms (mean wall
-// time of one re-planning cycle).
+// time of one re-planning cycle), obs_rate and obs_error_cm (frames released with a position, and
+// their mean error against the truth).
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -34,6 +37,8 @@
 #include "core/random.h"
 #include "core/wam_kinematics.h"
 #include "experiments/experiment.h"
+#include "experiments/policy_safety.h"
+#include "experiments/policy_vision.h"
 #include "policies/promp_policy.h"
 #include "policies/segmentation.h"
 #include "policies/teacher_policy.h"
@@ -65,57 +70,10 @@ class SimRobot final : public RobotInterface {
   JointTrajectory trajectory_;
 };
 
-struct VisionConfig {
-  double noise_m = 0.005;
-  double miss_prob = 0.05;
-  double outlier_prob = 0.0;
-  double latency_s = 0.0;
-};
-
-// Geometric vision: one observation per camera frame, released after the latency.
-class SimObserver final : public BallObserver {
- public:
-  SimObserver(const VisionConfig& config, std::uint64_t seed) : config_(config), rng_(seed) {}
-  void onFrame(const CameraFrame& frame, const World& world) {
-    BallObservation o;
-    o.t_s = frame.t_s;
-    std::uniform_real_distribution<double> unit(0.0, 1.0);
-    const double miss = unit(rng_), outlier = unit(rng_);
-    if (miss >= config_.miss_prob) {
-      if (outlier < config_.outlier_prob) {
-        o.p_WBall_m = Eigen::Vector3d(-0.8 + 1.6 * unit(rng_), -2.0 + 4.0 * unit(rng_),
-                                      0.76 + 0.8 * unit(rng_));
-      } else {
-        std::normal_distribution<double> n(0.0, config_.noise_m);
-        o.p_WBall_m = world.ballAt(frame.t_s).p_W + Eigen::Vector3d(n(rng_), n(rng_), n(rng_));
-      }
-    }
-    queue_.push(frame.t_s + config_.latency_s, o);
-    all_.push_back(o);
-  }
-  void setNow(double now_s) { now_s_ = now_s; }
-  int poll(std::vector<BallObservation>* out) override {
-    int n = 0;
-    BallObservation o;
-    while (queue_.pop(now_s_, o)) {
-      out->push_back(o);
-      ++n;
-    }
-    return n;
-  }
-  const std::vector<BallObservation>& all() const { return all_; }
-
- private:
-  VisionConfig config_;
-  std::mt19937_64 rng_;
-  LatencyQueue<BallObservation> queue_;
-  std::vector<BallObservation> all_;
-  double now_s_ = 0.0;
-};
-
 struct Setup {
   EpisodeConfig episode;
-  VisionConfig vision;
+  PolicyVisionConfig vision;
+  std::string ball_class = "ordinary";
   TeacherConfig teacher;
   int demos = 8;
   int demo_max_attempts = 60;
@@ -158,7 +116,10 @@ TeacherRun runTeacher(const Setup& setup, std::mt19937_64& rng, bool record) {
   teacher.arm = worldArm(episode.world());
   teacher.hit.p_WShoulder_m = teacher.arm.kinematics.X_WB.translation();
   SimRobot robot(episode);
-  SimObserver observer(setup.vision, rng());
+  PolicyVisionConfig demo_vision = setup.vision;
+  demo_vision.mode = VisionMode::kTruthNoise;
+  const PolicyVision vision(demo_vision);
+  VisionObserver observer(vision, rng());
   episode.setRobotDesired([&](double t) { return robot.desired(t); });
   episode.setFrameCallback([&](const CameraFrame& f, const World& w) { observer.onFrame(f, w); });
   TeacherRun run;
@@ -272,11 +233,8 @@ class TableTennis final : public Experiment {
     c.init_move_s = p.number("init_move_s", 0.05, 0.002);
     setup_.durations_from_demos = !p.has("durations_s");
     if (!setup_.durations_from_demos) c.durations_s = p.numbers("durations_s", std::nullopt, 0.05);
-    const Params vision = p.section("vision");
-    setup_.vision.noise_m = vision.number("noise_m", 0.005, 0.0);
-    setup_.vision.miss_prob = vision.number("miss_prob", 0.05, 0.0, 1.0);
-    setup_.vision.outlier_prob = vision.number("outlier_prob", 0.0, 0.0, 1.0);
-    setup_.vision.latency_s = vision.number("latency_s", 0.0, 0.0, 0.5);
+    setup_.vision = readPolicyVision(p.section("vision"));
+    setup_.ball_class = p.choice("ball_class", ballClassNames(), "ordinary");
     setup_.episode.cameras.latency_s = 0.0;  // applied by the observer
     const Params gun = p.section("gun");
     BallGunConfig& g = setup_.episode.gun;
@@ -301,11 +259,17 @@ class TableTennis final : public Experiment {
             {"torque_fault", MetricSpec::Kind::kRate},
             {"speed_fault", MetricSpec::Kind::kRate},
             {"position_fault", MetricSpec::Kind::kRate},
-            {"table_fault", MetricSpec::Kind::kRate}};
+            {"table_fault", MetricSpec::Kind::kRate},
+            {"obs_rate", MetricSpec::Kind::kMean},
+            {"obs_error_cm", MetricSpec::Kind::kMean}};
   }
 
-  void prepare(std::mt19937_64&) override {
+  void setOutputDirectory(const std::string& dir) override { out_dir_ = dir; }
+
+  void prepare(std::mt19937_64& rng) override {
     if (setup_.policy == "teacher") return;
+    vision_ = std::make_shared<PolicyVision>(setup_.vision);
+    vision_->prepare(rng);
     const DemoSet set = recordDemonstrations(setup_);
     if (static_cast<int>(set.demos.size()) < std::min(6, setup_.demos)) {
       throw std::runtime_error(checkMessage(
@@ -333,17 +297,23 @@ class TableTennis final : public Experiment {
     }
   }
 
-  TrialRecord runTrial(std::int64_t, std::mt19937_64& rng) const override {
+  TrialRecord runTrial(std::int64_t trial, std::mt19937_64& rng) const override {
     if (setup_.policy == "teacher") {
       const TeacherRun run = runTeacher(setup_, rng, false);
       const EpisodeOutcome& o = run.outcome;
-      return withFaults({double(o.hit), double(o.success), double(o.dangerous()),
-                         double(!run.planned), std::nan("")}, o);
+      TrialRecord record = withFaults({double(o.hit), double(o.success), double(o.dangerous()),
+                                       double(!run.planned), std::nan("")}, o);
+      record.insert(record.end(), {std::nan(""), std::nan("")});
+      return record;
     }
-    Episode episode(setup_.episode);
+    EpisodeConfig episode_config = setup_.episode;
+    episode_config.gun = ballClassGun(setup_.ball_class, setup_.episode.gun);
+    Episode episode(episode_config);
     episode.reset(rng);
     SimRobot robot(episode);
-    SimObserver observer(setup_.vision, rng());
+    const bool video = trial == setup_.vision.video_trial && !out_dir_.empty();
+    VisionObserver observer(*vision_, rng(),
+                            video ? out_dir_ + "/" + setup_.vision.video_file : std::string());
     ProMPPolicy policy(model_, forecaster_, setup_.promp, rng());
     episode.setRobotDesired([&](double t) { return robot.desired(t); });
     episode.setFrameCallback([&](const CameraFrame& f, const World& w) { observer.onFrame(f, w); });
@@ -361,15 +331,22 @@ class TableTennis final : public Experiment {
       }
     }
     const EpisodeOutcome& o = episode.judge().outcome();
-    return withFaults({double(o.hit), double(o.success), double(o.dangerous()),
-                       double(!policy.executed()), plans > 0 ? 1e3 * plan_s / plans : std::nan("")},
-                      o);
+    TrialRecord record =
+        withFaults({double(o.hit), double(o.success), double(o.dangerous()),
+                    double(!policy.executed()), plans > 0 ? 1e3 * plan_s / plans : std::nan("")},
+                   o);
+    record.push_back(observer.frames() > 0 ? double(observer.positions()) / observer.frames()
+                                           : std::nan(""));
+    record.push_back(observer.positions() > 0 ? 100.0 * observer.meanErrorM() : std::nan(""));
+    return record;
   }
 
  private:
   Setup setup_;
   std::shared_ptr<const StrikingModel> model_;
   std::shared_ptr<const BallForecaster> forecaster_;
+  std::shared_ptr<PolicyVision> vision_;
+  std::string out_dir_;
 };
 
 TTLAB_REGISTER_EXPERIMENT(
