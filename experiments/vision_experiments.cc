@@ -5,6 +5,19 @@
 // uniform over the image with probability p_o), one call of the consensus method. Metrics: the
 // 3D error of a reported position, whether it is gross (> gross_error_cm), whether no position
 // was reported (failure), and whether fewer than two detections were the ball.
+// `mode: rendered` (configs/table_3_1_rendered.yaml) does the same through rendered images: the
+// ball at a position uniform in the workspace, arms at home, the world's generated rig of c
+// cameras rendered off-screen (experiments/vision_rendered.h), the trained 5x5 unit + Algorithm 6
+// per image (vision/ball_detector.h), each camera's report replaced by a uniformly random pixel
+// with probability p_o (as in the geometric mode, also for a camera that found nothing), then
+// both consensus methods. Rendering is the cost, so one rendered frame serves every p_o of
+// `outlier_probs` and both methods: per camera one uniform u and one random pixel are drawn, and
+// the report is replaced iff u < p_o (common random numbers: the outliers at a higher p_o are a
+// superset of those at a lower one). A cell is a camera count; its rows are (method, p_o) pairs
+// with the geometric mode's columns, plus the detector's own hit and false-detection counts.
+// The detector is trained in prepare() on `train_frames` rendered frames of the scene's cameras
+// (the same data as fig_3_4 and `ttlab train detector --source rendered`), drawn from
+// makeRng(train_seed) so every cell gets the same classifier; or loaded from `classifier`.
 //
 // `vision_racket_tracking` (configs/fig_3_4.yaml): thesis figure 3.4 in the simulated lab. A ball
 // sits on robot A's racket while the arm moves (kinematically: sinusoids about the home posture);
@@ -21,8 +34,11 @@
 
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include <mujoco/mujoco.h>
 
 #include "experiments/experiment.h"
 #include "experiments/stats.h"
@@ -33,6 +49,8 @@
 #include "vision/rig_yaml.h"
 #include "vision/ball_detector.h"
 #include "vision/rtblob.h"
+#include "core/random.h"
+#include "experiments/csv.h"
 #include "experiments/vision_rendered.h"
 #include "sim/world.h"
 
@@ -124,18 +142,83 @@ const Eigen::Vector3d kWorkspaceMax(0.7, -0.9, 1.5);
 const Eigen::Vector3d kGateMin(-1.0, -2.4, 0.76);
 const Eigen::Vector3d kGateMax(1.0, 2.4, 2.0);
 
+// The thesis's table 3.1 columns first (error over reported positions, its median, gross-error
+// rate among reported positions, failure rate), then intervals and diagnostics. One entry per
+// trial in each vector; NaN error/gross = no position reported in that trial.
+void addTable31Columns(const std::vector<double>& error_cm_all,
+                       const std::vector<double>& gross_all, const std::vector<double>& failure,
+                       const std::vector<double>& few, const std::vector<double>& visible,
+                       ResultRow* row) {
+  std::vector<double> error, gross;
+  for (double e : error_cm_all) {
+    if (std::isfinite(e)) error.push_back(e);
+  }
+  for (double g : gross_all) {
+    if (std::isfinite(g)) gross.push_back(g);
+  }
+  const double nan = std::nan("");
+  auto rate = [](const std::vector<double>& v) {
+    double s = 0.0;
+    for (double x : v) s += x;
+    return v.empty() ? std::nan("") : s / static_cast<double>(v.size());
+  };
+  auto wilson = [](const std::vector<double>& v) {
+    std::int64_t s = 0;
+    for (double x : v) s += x == 1.0;
+    return v.empty() ? Interval{std::nan(""), std::nan("")}
+                     : wilsonInterval(s, static_cast<std::int64_t>(v.size()));
+  };
+  row->add("error_cm", error.empty() ? nan : mean(error));
+  row->add("error_std_cm", error.size() >= 2 ? stddev(error) : nan);
+  row->add("error_median_cm", error.empty() ? nan : median(error));
+  row->add("gross_error_rate", rate(gross));
+  row->add("failure_rate", rate(failure));
+  const Interval e = error.empty() ? Interval{nan, nan} : meanInterval(error);
+  row->add("error_cm_ci95_lo", e.lo);
+  row->add("error_cm_ci95_hi", e.hi);
+  const Interval g = wilson(gross);
+  row->add("gross_error_rate_ci95_lo", g.lo);
+  row->add("gross_error_rate_ci95_hi", g.hi);
+  const Interval f = wilson(failure);
+  row->add("failure_rate_ci95_lo", f.lo);
+  row->add("failure_rate_ci95_hi", f.hi);
+  row->add("fewer_than_two_inliers_rate", rate(few));
+  row->add("visible_cameras", mean(visible));
+}
+
+// epsilon_px, gate_m and the robust method's parts (`robust: {cheirality, workspace_gate,
+// reverify}`); the method itself is left to the caller.
+vision::ConsensusOptions consensusOptions(const Params& p) {
+  vision::ConsensusOptions options;
+  options.epsilon_px = p.number("epsilon_px", 4.0, 1e-6);
+  options.workspace_W = box(p, "gate_m", kGateMin, kGateMax);
+  const Params parts = p.section("robust");
+  options.cheirality = parts.boolean("cheirality", true);
+  options.workspace_gate = parts.boolean("workspace_gate", true);
+  options.reverify = parts.boolean("reverify", true);
+  return options;
+}
+
+// Where the tracker must find the ball: over the table and both robots' reach (the region of
+// `ttlab train detector --source rendered`).
+const Eigen::AlignedBox3d kDetectorTrainingRegion(Eigen::Vector3d(-0.8, -1.8, 0.8),
+                                                  Eigen::Vector3d(0.8, 1.8, 1.6));
+
+// The 5x5 unit trained on `frames` rendered frames of the scene's own cameras (a ball uniform in
+// kDetectorTrainingRegion per frame; labels = projected centre and radius), default options.
+vision::BallClassifier trainOnRenderedFrames(int frames, std::mt19937_64& rng) {
+  RenderedLab lab;
+  return vision::trainBallClassifier(
+      renderLabelledImages(lab, frames, kDetectorTrainingRegion, rng), vision::TrainingOptions{},
+      rng, nullptr);
+}
+
 class ConsensusAccuracy final : public Experiment {
  public:
   explicit ConsensusAccuracy(const Params& p)
       : rig_spec_(p, static_cast<int>(p.integer("cameras", 4, 2, 1000))) {
-    p.choice("mode", {"geometric"}, "geometric");
+    options_ = consensusOptions(p);
     options_.method = vision::parseConsensusMethod(p.choice("method", {"alg7", "robust"}));
-    options_.epsilon_px = p.number("epsilon_px", 4.0, 1e-6);
-    options_.workspace_W = box(p, "gate_m", kGateMin, kGateMax);
-    const Params parts = p.section("robust");
-    options_.cheirality = parts.boolean("cheirality", true);
-    options_.workspace_gate = parts.boolean("workspace_gate", true);
-    options_.reverify = parts.boolean("reverify", true);
     sim_.noise_px = p.number("noise_px", 1.3, 0.0);
     sim_.outlier_prob = p.number("outlier_prob", 0.0, 0.0, 1.0);
     gross_error_cm_ = p.number("gross_error_cm", 10.0, 0.0);
@@ -169,46 +252,17 @@ class ConsensusAccuracy final : public Experiment {
             static_cast<double>(detections.visible)};
   }
 
-  // The thesis's table 3.1 columns first (error over reported positions, its median, gross-error
-  // rate among reported positions, failure rate), then intervals and diagnostics.
   std::vector<ResultRow> aggregate(const std::vector<TrialRecord>& trials) const override {
     std::vector<double> error, gross, failure, few, visible;
     for (const TrialRecord& t : trials) {
-      if (std::isfinite(t[0])) error.push_back(t[0]);
-      if (std::isfinite(t[1])) gross.push_back(t[1]);
+      error.push_back(t[0]);
+      gross.push_back(t[1]);
       failure.push_back(t[2]);
       few.push_back(t[3]);
       visible.push_back(t[4]);
     }
-    const double nan = std::nan("");
-    auto rate = [](const std::vector<double>& v) {
-      double s = 0.0;
-      for (double x : v) s += x;
-      return v.empty() ? std::nan("") : s / static_cast<double>(v.size());
-    };
-    auto wilson = [](const std::vector<double>& v) {
-      std::int64_t s = 0;
-      for (double x : v) s += x == 1.0;
-      return v.empty() ? Interval{std::nan(""), std::nan("")}
-                       : wilsonInterval(s, static_cast<std::int64_t>(v.size()));
-    };
     ResultRow row;
-    row.add("error_cm", error.empty() ? nan : mean(error));
-    row.add("error_std_cm", error.size() >= 2 ? stddev(error) : nan);
-    row.add("error_median_cm", error.empty() ? nan : median(error));
-    row.add("gross_error_rate", rate(gross));
-    row.add("failure_rate", rate(failure));
-    const Interval e = error.empty() ? Interval{nan, nan} : meanInterval(error);
-    row.add("error_cm_ci95_lo", e.lo);
-    row.add("error_cm_ci95_hi", e.hi);
-    const Interval g = wilson(gross);
-    row.add("gross_error_rate_ci95_lo", g.lo);
-    row.add("gross_error_rate_ci95_hi", g.hi);
-    const Interval f = wilson(failure);
-    row.add("failure_rate_ci95_lo", f.lo);
-    row.add("failure_rate_ci95_hi", f.hi);
-    row.add("fewer_than_two_inliers_rate", rate(few));
-    row.add("visible_cameras", mean(visible));
+    addTable31Columns(error, gross, failure, few, visible, &row);
     return {row};
   }
 
@@ -218,6 +272,190 @@ class ConsensusAccuracy final : public Experiment {
   vision::DetectionSimOptions sim_;
   double gross_error_cm_ = 10.0;
   Eigen::AlignedBox3d workspace_W_;
+  CameraRig rig_;
+  std::unique_ptr<vision::ConsensusModel> model_;
+};
+
+class RenderedConsensusAccuracy final : public Experiment {
+ public:
+  static constexpr int kMethods = 2;  // alg7, robust
+  static constexpr int kPerPair = 3;  // error_cm, gross_error, failure
+
+  explicit RenderedConsensusAccuracy(const Params& p) {
+    cameras_ = static_cast<int>(p.integer("cameras", 4, 2, 1000));
+    options_ = consensusOptions(p);
+    outlier_probs_ = p.numbers("outlier_probs", std::vector<double>{0.01, 0.05, 0.1, 0.25, 0.5},
+                               0.0, 1.0);
+    if (outlier_probs_.empty()) p.fail("outlier_probs", "expected at least one probability");
+    gross_error_cm_ = p.number("gross_error_cm", 10.0, 0.0);
+    workspace_W_ = box(p, "workspace_m", kWorkspaceMin, kWorkspaceMax);
+    classifier_path_ = p.has("classifier") ? p.path("classifier") : "";
+    train_frames_ = static_cast<int>(p.integer("train_frames", 40, 1, 100000));
+    train_seed_ = static_cast<std::uint64_t>(p.integer("train_seed", 1, 0));
+    const Params det = p.section("detector");
+    detector_options_.high_probability = det.number("high_probability", 0.5, 1e-6, 1 - 1e-6);
+    detector_options_.low_probability = det.number("low_probability", 0.2, 1e-6, 1 - 1e-6);
+  }
+
+  std::vector<MetricSpec> metrics() const override {
+    std::vector<MetricSpec> m;
+    for (double p_o : outlier_probs_) {
+      for (const char* method : {"alg7", "robust"}) {
+        std::string prefix = method;  // appended, not `+`: GCC 12 warns falsely (-Wrestrict)
+        prefix.append("_p").append(formatNumber(p_o)).append("_");
+        m.push_back({prefix + "error_cm", MetricSpec::Kind::kMean});
+        m.push_back({prefix + "gross_error", MetricSpec::Kind::kRate});
+        m.push_back({prefix + "failure", MetricSpec::Kind::kRate});
+      }
+      std::string few = "p";
+      few.append(formatNumber(p_o)).append("_fewer_than_two_inliers");
+      m.push_back({few, MetricSpec::Kind::kRate});
+    }
+    m.push_back({"visible_cameras", MetricSpec::Kind::kMean});
+    m.push_back({"hidden_cameras", MetricSpec::Kind::kMean});
+    m.push_back({"ball_detections", MetricSpec::Kind::kMean});
+    m.push_back({"false_detections", MetricSpec::Kind::kMean});
+    return m;
+  }
+
+  void prepare(std::mt19937_64&) override {
+    if (!classifier_path_.empty()) {
+      classifier_ = vision::BallClassifier::loadText(classifier_path_);
+    } else {
+      std::mt19937_64 rng = makeRng(train_seed_, {0});
+      classifier_ = trainOnRenderedFrames(train_frames_, rng);
+    }
+    // The rig as the renderer sees it (read back from the compiled MJCF).
+    rig_ = RenderedLab(cameras_).rig();
+    model_ = std::make_unique<vision::ConsensusModel>(rig_);
+  }
+
+  TrialRecord runTrial(std::int64_t, std::mt19937_64& rng) const override {
+    // One lab per thread (it owns an OSMesa context), rebuilt when a cell with another camera
+    // count comes to this thread.
+    thread_local std::unique_ptr<RenderedLab> lab;
+    thread_local std::vector<cv::Mat> images;
+    if (!lab || static_cast<int>(lab->rig().cameras.size()) != cameras_) {
+      lab.reset();
+      lab = std::make_unique<RenderedLab>(cameras_);
+    }
+    const Eigen::Vector3d p_W = vision::uniformInBox(workspace_W_, rng);
+    lab->renderBallAt(p_W, &images);
+
+    // The detector's own reports, each marked whether it is the ball: within two projected radii
+    // of the true centre (the criterion of `ttlab train detector`).
+    vision::BallDetector detector(classifier_, detector_options_);
+    std::vector<std::optional<Eigen::Vector2d>> found(cameras_);
+    std::vector<bool> is_ball(cameras_, false);
+    // A camera's line of sight to the ball centre may be blocked by a drawn geom (geom groups
+    // 0-2, what the renderer shows): the resting arm, mostly. Counted to explain misses.
+    const mjModel* m = lab->world().model();
+    const mjtByte drawn_groups[mjNGROUP] = {1, 1, 1, 0, 0, 0};
+    const int ball_body = m->geom_bodyid[lab->world().ballGeom()];
+    int visible = 0, hidden = 0, ball_detections = 0, false_detections = 0;
+    for (int i = 0; i < cameras_; ++i) {
+      const vision::BallLabel label = lab->label(i, p_W);
+      visible += label.radius_px > 0;
+      if (label.radius_px > 0) {
+        const Eigen::Vector3d c_W = rig_.cameras[i].centre_W();
+        const Eigen::Vector3d ray_W = p_W - c_W;
+        int geom = -1;
+        mj_ray(m, lab->world().data(), c_W.data(), ray_W.data(), drawn_groups, 1, -1, &geom);
+        hidden += geom >= 0 && m->geom_bodyid[geom] != ball_body;
+      }
+      if (const auto r = detector.detect(images[i])) {
+        found[i] = Eigen::Vector2d(r->u_px, r->v_px);
+        is_ball[i] = label.radius_px > 0 && std::hypot(r->u_px - label.u_px, r->v_px - label.v_px) <=
+                                                2.0 * label.radius_px;
+        ball_detections += is_ball[i];
+        false_detections += !is_ball[i];
+      }
+    }
+    // Outlier draws in a fixed order, shared by every p_o (see the top of this file).
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    std::vector<double> u(cameras_);
+    std::vector<Eigen::Vector2d> random_px(cameras_);
+    for (int i = 0; i < cameras_; ++i) {
+      const vision::Intrinsics& k = rig_.cameras[i].intrinsics();
+      u[i] = unit(rng);
+      random_px[i].x() = unit(rng) * k.width_px - 0.5;
+      random_px[i].y() = unit(rng) * k.height_px - 0.5;
+    }
+
+    thread_local vision::ConsensusWorkspace workspace;
+    thread_local vision::ConsensusResult result;
+    std::vector<vision::Observation> obs;
+    const double nan = std::nan("");
+    TrialRecord record;
+    for (double p_o : outlier_probs_) {
+      obs.clear();
+      int inliers = 0;
+      for (int i = 0; i < cameras_; ++i) {
+        if (u[i] < p_o) {
+          obs.push_back({i, random_px[i].x(), random_px[i].y()});
+        } else if (found[i]) {
+          obs.push_back({i, found[i]->x(), found[i]->y()});
+          inliers += is_ball[i];
+        }
+      }
+      for (ConsensusMethod method : {ConsensusMethod::kAlg7, ConsensusMethod::kRobust}) {
+        vision::ConsensusOptions o = options_;
+        o.method = method;
+        vision::consensusTriangulate(*model_, obs, o, &workspace, &result);
+        const double error_cm = result.found ? 100.0 * (result.p_W - p_W).norm() : nan;
+        record.push_back(error_cm);
+        record.push_back(result.found ? (error_cm > gross_error_cm_ ? 1.0 : 0.0) : nan);
+        record.push_back(result.found ? 0.0 : 1.0);
+      }
+      record.push_back(inliers < 2 ? 1.0 : 0.0);
+    }
+    record.push_back(visible);
+    record.push_back(hidden);
+    record.push_back(ball_detections);
+    record.push_back(false_detections);
+    return record;
+  }
+
+  // One row per (method, p_o): method, outlier_prob, the geometric mode's columns, then per
+  // frame the cameras whose view of the ball centre is blocked, and the detector's reports that
+  // are the ball (ball_detections) or are not (false_detections), before outliers.
+  std::vector<ResultRow> aggregate(const std::vector<TrialRecord>& trials) const override {
+    const int per_prob = kMethods * kPerPair + 1;
+    const int tail = static_cast<int>(outlier_probs_.size()) * per_prob;
+    auto column = [&](int index) {
+      std::vector<double> v;
+      for (const TrialRecord& t : trials) v.push_back(t[index]);
+      return v;
+    };
+    std::vector<ResultRow> rows;
+    for (int m = 0; m < kMethods; ++m) {
+      for (int k = 0; k < static_cast<int>(outlier_probs_.size()); ++k) {
+        const int base = k * per_prob + m * kPerPair;
+        ResultRow row;
+        row.add("method", std::string(m == 0 ? "alg7" : "robust"));
+        row.add("outlier_prob", outlier_probs_[k]);
+        addTable31Columns(column(base), column(base + 1), column(base + 2),
+                          column(k * per_prob + kMethods * kPerPair), column(tail), &row);
+        row.add("hidden_cameras", mean(column(tail + 1)));
+        row.add("ball_detections", mean(column(tail + 2)));
+        row.add("false_detections", mean(column(tail + 3)));
+        rows.push_back(row);
+      }
+    }
+    return rows;
+  }
+
+ private:
+  int cameras_ = 4;
+  vision::ConsensusOptions options_;
+  std::vector<double> outlier_probs_;
+  double gross_error_cm_ = 10.0;
+  Eigen::AlignedBox3d workspace_W_;
+  std::string classifier_path_;
+  int train_frames_ = 40;
+  std::uint64_t train_seed_ = 1;
+  vision::DetectorOptions detector_options_;
+  vision::BallClassifier classifier_;
   CameraRig rig_;
   std::unique_ptr<vision::ConsensusModel> model_;
 };
@@ -311,10 +549,7 @@ class RacketTracking final : public Experiment {
       classifier_ = vision::BallClassifier::loadText(classifier_path_);
       return;
     }
-    RenderedLab lab;
-    const Eigen::AlignedBox3d region(Eigen::Vector3d(-0.8, -1.8, 0.8), Eigen::Vector3d(0.8, 1.8, 1.6));
-    classifier_ = vision::trainBallClassifier(renderLabelledImages(lab, train_frames_, region, rng),
-                                              vision::TrainingOptions{}, rng, nullptr);
+    classifier_ = trainOnRenderedFrames(train_frames_, rng);
   }
 
   TrialRecord runTrial(std::int64_t trial, std::mt19937_64&) const override {
@@ -435,7 +670,12 @@ TTLAB_REGISTER_EXPERIMENT(
 TTLAB_REGISTER_EXPERIMENT(
     "vision_consensus",
     "Consensus triangulation under outliers: error and failure vs cameras (thesis table 3.1)",
-    [](const Params& p) { return std::make_unique<ConsensusAccuracy>(p); });
+    [](const Params& p) -> std::unique_ptr<Experiment> {
+      if (p.choice("mode", {"geometric", "rendered"}, "geometric") == "rendered") {
+        return std::make_unique<RenderedConsensusAccuracy>(p);
+      }
+      return std::make_unique<ConsensusAccuracy>(p);
+    });
 
 TTLAB_REGISTER_EXPERIMENT(
     "vision_consensus_timing",
