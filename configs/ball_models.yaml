@@ -1,13 +1,16 @@
-# Thesis section 4.4.4: the best policy (re-planning, Gaussian prior) with each available ball
-# model as its forecaster, at the training gun setting and at a faster one the demonstrations never
-# saw. (The TVAE and ball-ProMP forecasters are not wired into this runner yet.)
+# Thesis section 4.4.4: the best policy (re-planning, Gaussian prior) with each ball model as its
+# forecaster (experiments/policy_forecasters.h), at the gun setting the learned ball models were
+# trained on (6.0 m/s) and at a faster one they never saw (6.6 m/s; the striking ProMP's
+# demonstrations are recorded at each cell's gun, as the policy needs). The ball ProMP and the
+# TVAE learn at prepare() from `ball_model.flights` gun flights recorded in MuJoCo at
+# `ball_model.train_gun`, the same flights in every cell.
 experiment: table_tennis
 description: "Best policy with each ball model (thesis section 4.4.4)"
 seed: 444
-trials: 200
+trials: 100
 sweep:
-  forecaster: [physics, ekf]
-  gun.speed_mps: [6.0, 6.4]
+  forecaster: [physics, ekf, promp, tvae]
+  gun.speed_mps: [6.0, 6.6]
 params:
   policy: promp
   demos: 8
@@ -19,7 +22,17 @@ params:
   replan_interval_s: 0.0166667
   vision: {noise_m: 0.005, miss_prob: 0.05}
   gun: {speed_mps: 6.0, speed_spread_mps: 0.3, elevation_rad: 0.35, elevation_spread_rad: 0.05}
+  ball_model:
+    seed: 1
+    flights: 300
+    flight_s: 2.0
+    min_z_m: 0.6
+    train_gun: {speed_mps: 6.0}
+    promp: {num_rbf: 20, rbf_width: 0.03, poly_degree: 1, span_s: 2.0}
+    tvae: {horizon_steps: 361, hidden_units: 128, latent_dim: 16}
+    training: {max_epochs: 60, patience: 10, threads: 1}
 reference:
   source: "Thesis, section 4.4.4 (TVAE 98.9% vs ball ProMP 96.7% hit rate)"
   rows:
-    - {hit_rate: 0.967}
+    - {forecaster: tvae, hit_rate: 0.989}
+    - {forecaster: promp, hit_rate: 0.967}

@@ -34,6 +34,7 @@
 #include "core/random.h"
 #include "core/wam_kinematics.h"
 #include "experiments/experiment.h"
+#include "experiments/policy_forecasters.h"
 #include "policies/promp_policy.h"
 #include "policies/segmentation.h"
 #include "policies/teacher_policy.h"
@@ -123,7 +124,7 @@ struct Setup {
   BasisConfig basis;
   LearningMethod learning = LearningMethod::kMap;
   std::string policy = "promp";
-  std::string forecaster = "physics";
+  PolicyForecasterSetup forecaster;  // experiments/policy_forecasters.h
   ProMPPolicyConfig promp;
   bool durations_from_demos = true;
 };
@@ -259,7 +260,7 @@ class TableTennis final : public Experiment {
     setup_.basis.poly_degree = static_cast<int>(basis.integer("poly_degree", 1, -1, 10));
     setup_.learning = parseLearningMethod(
         p.choice("learning", {"map", "mle", "mle-blockdiag", "em-dirac", "lsm"}, "map"));
-    setup_.forecaster = p.choice("forecaster", {"physics", "ekf"}, "physics");
+    setup_.forecaster = PolicyForecasterSetup::read(p);
     ProMPPolicyConfig& c = setup_.promp;
     c.replanning = p.boolean("replanning", true);
     c.hitting.prior = p.choice("hit_prior", {"uniform", "gaussian"}, "gaussian") == "uniform"
@@ -326,11 +327,9 @@ class TableTennis final : public Experiment {
       const double m = set.mean_duration_s, s = std::max(set.sd_duration_s, 0.01);
       setup_.promp.durations_s = {m - s, m, m + s};
     }
-    if (setup_.forecaster == "ekf") {
-      forecaster_ = std::make_shared<const EkfForecaster>();
-    } else {
-      forecaster_ = std::make_shared<const PhysicsForecaster>();
-    }
+    forecaster_ = makePolicyForecaster(
+        setup_.forecaster, setup_.episode,
+        {setup_.vision.noise_m, setup_.vision.miss_prob, setup_.vision.outlier_prob});
   }
 
   TrialRecord runTrial(std::int64_t, std::mt19937_64& rng) const override {
