@@ -129,7 +129,7 @@ target_compile_definitions(ttlab_experiments PUBLIC
   TTLAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}" TTLAB_CONFIGS_DIR="${CMAKE_SOURCE_DIR}/configs")
 
 # The default config of `ttlab run` is embedded in the binary, so it runs without a checkout.
-set(TTLAB_DEFAULT_CONFIG ${CMAKE_SOURCE_DIR}/configs/default.yaml)
+set(TTLAB_DEFAULT_CONFIG ${CMAKE_SOURCE_DIR}/configs/quickstart.yaml)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${TTLAB_DEFAULT_CONFIG})
 file(READ ${TTLAB_DEFAULT_CONFIG} TTLAB_DEFAULT_CONFIG_TEXT)
 configure_file(${CMAKE_SOURCE_DIR}/experiments/cli/default_config.h.in

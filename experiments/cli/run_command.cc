@@ -52,7 +52,7 @@ RunOptions toOptions(const RunArgs& args) {
 
 void addCommonOptions(CLI::App& app, RunArgs& args) {
   app.add_option("config", args.config,
-                 "Experiment config (YAML); without it, the embedded configs/default.yaml");
+                 "Experiment config (YAML); without it, the embedded configs/quickstart.yaml");
   app.add_option("--set", args.overrides, "Override a config key: key.path=value (repeatable)")
       ->type_name("KEY=VALUE");
 }

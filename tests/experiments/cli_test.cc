@@ -30,7 +30,7 @@ TEST(CliTest, ValidateAcceptsTheShippedConfigsAndRejectsBadOnesWithExitCode2) {
 TEST(CliTest, WithoutAConfigTheEmbeddedDefaultIsUsed) {
   const testing::CommandResult r = testing::runTtlab("validate");
   EXPECT_EQ(r.code, 0) << r.output;
-  EXPECT_NE(r.output.find("configs/default.yaml: ok (experiment "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("configs/quickstart.yaml: ok (experiment "), std::string::npos) << r.output;
 }
 
 TEST(CliTest, RunHonoursSetAndWritesTheReport) {
