@@ -49,6 +49,7 @@
 #include "vision/rig_yaml.h"
 #include "vision/ball_detector.h"
 #include "vision/rtblob.h"
+#include "vision/triangulation.h"
 #include "core/random.h"
 #include "experiments/csv.h"
 #include "experiments/vision_rendered.h"
@@ -315,6 +316,12 @@ class RenderedConsensusAccuracy final : public Experiment {
     m.push_back({"hidden_cameras", MetricSpec::Kind::kMean});
     m.push_back({"ball_detections", MetricSpec::Kind::kMean});
     m.push_back({"false_detections", MetricSpec::Kind::kMean});
+    m.push_back({"centroid_error_px", MetricSpec::Kind::kMean});
+    for (const char* axis : {"x", "y", "z"}) {
+      std::string name = "detector_error_";
+      name.append(axis).append("_cm");
+      m.push_back({name, MetricSpec::Kind::kMean});
+    }
     return m;
   }
 
@@ -353,6 +360,9 @@ class RenderedConsensusAccuracy final : public Experiment {
     const mjtByte drawn_groups[mjNGROUP] = {1, 1, 1, 0, 0, 0};
     const int ball_body = m->geom_bodyid[lab->world().ballGeom()];
     int visible = 0, hidden = 0, ball_detections = 0, false_detections = 0;
+    double centroid_px = 0.0;
+    std::vector<vision::Matrix34d> ball_P;
+    std::vector<Eigen::Vector2d> ball_uv;
     for (int i = 0; i < cameras_; ++i) {
       const vision::BallLabel label = lab->label(i, p_W);
       visible += label.radius_px > 0;
@@ -369,8 +379,18 @@ class RenderedConsensusAccuracy final : public Experiment {
                                                 2.0 * label.radius_px;
         ball_detections += is_ball[i];
         false_detections += !is_ball[i];
+        if (is_ball[i]) {
+          centroid_px += std::hypot(r->u_px - label.u_px, r->v_px - label.v_px);
+          ball_P.push_back(rig_.cameras[i].P());
+          ball_uv.push_back(*found[i]);
+        }
       }
     }
+    // The detector alone: every true detection triangulated together. Its signed error is the
+    // part of the error that more cameras cannot average away if it is common to all views.
+    const auto p_det = ball_P.size() >= 2 ? vision::triangulate(ball_P, ball_uv) : std::nullopt;
+    const Eigen::Vector3d bias_cm =
+        p_det ? Eigen::Vector3d(100.0 * (*p_det - p_W)) : Eigen::Vector3d::Constant(std::nan(""));
     // Outlier draws in a fixed order, shared by every p_o (see the top of this file).
     std::uniform_real_distribution<double> unit(0.0, 1.0);
     std::vector<double> u(cameras_);
@@ -413,12 +433,16 @@ class RenderedConsensusAccuracy final : public Experiment {
     record.push_back(hidden);
     record.push_back(ball_detections);
     record.push_back(false_detections);
+    record.push_back(ball_detections > 0 ? centroid_px / ball_detections : nan);
+    for (int k = 0; k < 3; ++k) record.push_back(bias_cm(k));
     return record;
   }
 
   // One row per (method, p_o): method, outlier_prob, the geometric mode's columns, then per
   // frame the cameras whose view of the ball centre is blocked, and the detector's reports that
-  // are the ball (ball_detections) or are not (false_detections), before outliers.
+  // are the ball (ball_detections) or are not (false_detections), before outliers; the mean
+  // distance of a true detection to the projected centre (centroid_error_px) and the mean signed
+  // error of triangulating all true detections together (detector_error_{x,y,z}_cm: a bias).
   std::vector<ResultRow> aggregate(const std::vector<TrialRecord>& trials) const override {
     const int per_prob = kMethods * kPerPair + 1;
     const int tail = static_cast<int>(outlier_probs_.size()) * per_prob;
@@ -439,6 +463,17 @@ class RenderedConsensusAccuracy final : public Experiment {
         row.add("hidden_cameras", mean(column(tail + 1)));
         row.add("ball_detections", mean(column(tail + 2)));
         row.add("false_detections", mean(column(tail + 3)));
+        auto finite_mean = [&](int index) {
+          std::vector<double> v;
+          for (double x : column(index)) {
+            if (std::isfinite(x)) v.push_back(x);
+          }
+          return v.empty() ? std::nan("") : mean(v);
+        };
+        row.add("centroid_error_px", finite_mean(tail + 4));
+        row.add("detector_error_x_cm", finite_mean(tail + 5));
+        row.add("detector_error_y_cm", finite_mean(tail + 6));
+        row.add("detector_error_z_cm", finite_mean(tail + 7));
         rows.push_back(row);
       }
     }
