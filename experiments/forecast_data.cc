@@ -95,6 +95,7 @@ nn::TvaeConfig readTvaeConfig(const Params& p) {
   c.latent_dim = static_cast<int>(p.integer("latent_dim", c.latent_dim, 1, 4096));
   c.decoder_uses_observations = p.boolean("decoder_uses_observations", c.decoder_uses_observations);
   c.linear_skip = p.boolean("linear_skip", c.linear_skip);
+  c.prior_path_weight = p.number("prior_path_weight", c.prior_path_weight, 0.0, 1.0);
   return c;
 }
 

@@ -8,10 +8,12 @@
 //            dataset, model, observed_steps, mean_error_cm.
 // One trial = one test flight. prepare() simulates the training and test flights
 // (experiments/forecast_data.h; `dataset: nospin | spin` picks the launch spin and the vision
-// error model) and trains the TVAE and LSTM on the training flights (or loads them from
-// `tvae_model` / `lstm_model`). Params (strict):
+// error model), or, when the data set's section names a `ttlab record` folder in `recorded`,
+// takes MuJoCo flights from it seen through geometric vision (experiments/forecast_vision.h);
+// then trains the TVAE and LSTM on the training flights (or loads them from `tvae_model` /
+// `lstm_model`). Params (strict):
 //   dataset, models, observed_steps, horizons (fig_4_3), test_flights, samples,
-//   nospin: {flight keys}, spin: {flight keys}, train_flights,
+//   nospin: {flight keys, recorded, floor_z_m, vision: {...}}, spin: {same}, train_flights,
 //   physics: {fit_points, poly_degree, refine_with_physics}, ekf: {accel_noise_m2_s3, init_points},
 //   tvae: {...}, lstm: {...}, training: {...}, tvae_model, lstm_model
 #include <algorithm>
@@ -28,6 +30,7 @@
 #include "core/random.h"
 #include "experiments/experiment.h"
 #include "experiments/forecast_data.h"
+#include "experiments/forecast_vision.h"
 #include "experiments/harness.h"
 #include "experiments/stats.h"
 
@@ -65,10 +68,28 @@ FlightDataConfig readDataset(const Params& p, const std::string& name) {
   return c;
 }
 
+// A data set from a `ttlab record` folder instead of simulation: MuJoCo flights (cut where the
+// ball reaches the floor) seen through geometric vision (experiments/forecast_vision.h). The
+// first train_flights trajectories train, the last test_flights test.
+struct RecordedSource {
+  std::string dataset;  // empty: simulated flights
+  double floor_z_m = 0.1;
+  GeometricVisionConfig vision;
+
+  static RecordedSource read(const Params& p) {
+    RecordedSource r;
+    r.dataset = p.has("recorded") ? p.path("recorded") : "";
+    r.floor_z_m = p.number("floor_z_m", r.floor_z_m, -10.0, 10.0);
+    r.vision = GeometricVisionConfig::read(p.section("vision"));
+    return r;
+  }
+};
+
 struct ForecastSetup {
   std::string dataset;
   std::vector<std::string> models;
   FlightDataConfig flights;
+  RecordedSource recorded;
   int train_flights = 2000;
   int test_flights = 200;
   int samples = 30;
@@ -86,6 +107,9 @@ struct ForecastSetup {
     const FlightDataConfig nospin = readDataset(p, "nospin");
     const FlightDataConfig spin = readDataset(p, "spin");
     s.flights = s.dataset == "spin" ? spin : nospin;
+    const RecordedSource recorded_nospin = RecordedSource::read(p.section("nospin"));
+    const RecordedSource recorded_spin = RecordedSource::read(p.section("spin"));
+    s.recorded = s.dataset == "spin" ? recorded_spin : recorded_nospin;
     const ConfigValue* models = p.raw("models");
     if (models == nullptr) {
       s.models = {"physics", "ekf", "tvae", "lstm"};
@@ -132,13 +156,28 @@ struct ForecastBench {
     FlightDataConfig train_cfg = s.flights, test_cfg = s.flights;
     train_cfg.count = s.train_flights;
     test_cfg.count = s.test_flights;
-    test = simulateFlights(test_cfg, deriveSeed(seed, {2}));
-    FlightDataSet train;
     auto needs = [&](const std::string& m) {
       return std::find(s.models.begin(), s.models.end(), m) != s.models.end();
     };
-    if ((needs("tvae") && s.tvae_model.empty()) || (needs("lstm") && s.lstm_model.empty())) {
-      train = simulateFlights(train_cfg, deriveSeed(seed, {1}));
+    const bool train_needed =
+        (needs("tvae") && s.tvae_model.empty()) || (needs("lstm") && s.lstm_model.empty());
+    FlightDataSet train;
+    if (s.recorded.dataset.empty()) {
+      test = simulateFlights(test_cfg, deriveSeed(seed, {2}));
+      if (train_needed) train = simulateFlights(train_cfg, deriveSeed(seed, {1}));
+    } else {
+      const auto flights = readRecordedFlights(s.recorded.dataset, s.recorded.floor_z_m);
+      const int n = static_cast<int>(flights.size());
+      const int needed = s.test_flights + (train_needed ? s.train_flights : 0);
+      TTLAB_CHECK(n >= needed, "fig_4_3/fig_4_4", s.recorded.dataset, " has ", n,
+                  " trajectories, test_flights (+ train_flights when training) need ", needed);
+      const GeometricVision vision(s.recorded.vision);
+      test = observeFlights(flights, n - s.test_flights, s.test_flights, s.flights.max_steps,
+                            vision, deriveSeed(seed, {2}));
+      if (train_needed) {
+        train = observeFlights(flights, 0, s.train_flights, s.flights.max_steps, vision,
+                               deriveSeed(seed, {1}));
+      }
     }
     nn::NnTrainOptions options = s.training;
     options.seed = deriveSeed(seed, {3});

@@ -74,6 +74,7 @@ struct Batch {
   torch::Tensor y;            // [B, T, 3]
   torch::Tensor target_mask;  // [B, T, 1]: 1 on valid future steps t..T_n
   torch::Tensor eps;          // [B, K] reparameterisation noise
+  torch::Tensor eps_prior;    // [B, K] noise for the prior path (undefined if unused)
 };
 
 struct Augmentation {
@@ -136,11 +137,13 @@ struct TvaeForecaster::Impl {
       }
     }
     b.eps = detail::normalTensor({B, K}, rng);
+    if (config.prior_path_weight > 0.0) b.eps_prior = detail::normalTensor({B, K}, rng);
     return b;
   }
 
-  // Negative lower bound of eq. 4.3 per example, [B].
-  torch::Tensor loss(const Batch& b) const {
+  // Negative lower bound of eq. 4.3 per example, [B]; with prior_weight w > 0 mixed with the
+  // prior path's negative log-likelihood (TvaeConfig::prior_path_weight).
+  torch::Tensor loss(const Batch& b, double prior_weight) const {
     auto [mu_q, log_sigma_q] = net->encode(b.xm_full);
     auto [mu_p, log_sigma_p] = net->encode(b.xm_part);
     // KL(N(mu_q, s_q) || N(mu_p, s_p)), closed form, summed over the K latent dimensions.
@@ -152,10 +155,15 @@ struct TvaeForecaster::Impl {
     torch::Tensor z = mu_q + torch::exp(log_sigma_q) * b.eps;
     torch::Tensor y_hat = net->decode(z, b.xm_part);
     const torch::Tensor& ls = net->log_sigma_y;  // [3], broadcast over [B, T, 3]
-    torch::Tensor nll_terms = 0.5 * ((b.y - y_hat).pow(2) * torch::exp(-2 * ls) + 2 * ls +
-                                     std::log(2 * std::numbers::pi));
-    torch::Tensor nll = (nll_terms * b.target_mask).sum({1, 2});
-    return kl + nll;
+    auto nll = [&](const torch::Tensor& y_hat) {
+      torch::Tensor terms = 0.5 * ((b.y - y_hat).pow(2) * torch::exp(-2 * ls) + 2 * ls +
+                                   std::log(2 * std::numbers::pi));
+      return (terms * b.target_mask).sum({1, 2});
+    };
+    torch::Tensor elbo_loss = kl + nll(y_hat);
+    if (prior_weight <= 0.0) return elbo_loss;
+    torch::Tensor z_prior = mu_p + torch::exp(log_sigma_p) * b.eps_prior;
+    return (1.0 - prior_weight) * elbo_loss + prior_weight * nll(net->decode(z_prior, b.xm_part));
   }
 
   void fillInput(std::span<const BallObservation> obs, float* xm, double origin_s) const {
@@ -190,6 +198,8 @@ void checkConfig(const TvaeConfig& c) {
   TTLAB_CHECK(c.hidden_units >= 1, where, "hidden_units = ", c.hidden_units, ", expected >= 1");
   TTLAB_CHECK(c.hidden_layers >= 1, where, "hidden_layers = ", c.hidden_layers, ", expected >= 1");
   TTLAB_CHECK(c.latent_dim >= 1, where, "latent_dim = ", c.latent_dim, ", expected >= 1");
+  TTLAB_CHECK(c.prior_path_weight >= 0.0 && c.prior_path_weight <= 1.0, where,
+              "prior_path_weight = ", c.prior_path_weight, ", expected in [0, 1]");
 }
 
 std::vector<int> iota(int n) {
@@ -252,7 +262,9 @@ TvaeForecaster TvaeForecaster::train(std::span<const SampledTrajectory> trajecto
   auto validate = [&] {
     torch::NoGradGuard no_grad;
     double sum = 0;
-    for (const auto& b : val_batches) sum += impl->loss(b).sum().item<double>();
+    for (const auto& b : val_batches) {
+      sum += impl->loss(b, config.prior_path_weight).sum().item<double>();
+    }
     return sum / val_idx.size();
   };
 
@@ -277,7 +289,7 @@ TvaeForecaster TvaeForecaster::train(std::span<const SampledTrajectory> trajecto
       const std::size_t e = std::min(order.size(), s + options.batch_size);
       Batch b = impl->makeBatch(train_set, std::span<const int>(order).subspan(s, e - s), aug, rng);
       optimizer.zero_grad();
-      torch::Tensor per_example = impl->loss(b);
+      torch::Tensor per_example = impl->loss(b, config.prior_path_weight);
       torch::Tensor loss = per_example.mean();
       loss.backward();
       optimizer.step();
@@ -366,7 +378,7 @@ double TvaeForecaster::negativeElbo(std::span<const SampledTrajectory> trajector
   for (std::size_t s = 0; s < idx.size(); s += 64) {
     const std::size_t e = std::min(idx.size(), s + 64);
     Batch b = impl_->makeBatch(trajectories, std::span<const int>(idx).subspan(s, e - s), {}, rng);
-    sum += impl_->loss(b).sum().item<double>();
+    sum += impl_->loss(b, 0.0).sum().item<double>();
   }
   return sum / idx.size();
 }

@@ -41,6 +41,12 @@ struct TvaeConfig {
   // only). Not in the thesis; meant to carry the near-linear extrapolation of a flight, but it
   // did not train faster here (2000 flights, 60 epochs: 9.6 vs 8.7 cm), so it is off by default.
   bool linear_skip = false;
+  // Training only (not stored in model files). Weight w of the "prior path" beside the ELBO:
+  // the loss is (1 - w) * (-ELBO) + w * (-E_{q(z | y_1:t-1)} log p(y_t:T | y_1:t-1, z)), i.e. the
+  // decoder is also trained on latents drawn as at prediction time (the hybrid CVAE objective of
+  // Sohn et al. 2015). w = 0 is the thesis's eq. 4.3. Without it the decoder learns to read the
+  // future from z ~ q(z | y_1:T), which prediction never has (README: TVAE quality).
+  double prior_path_weight = 0.0;
 };
 
 class TvaeForecaster final : public BallForecaster {
