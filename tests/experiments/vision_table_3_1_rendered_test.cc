@@ -83,9 +83,9 @@ TEST(VisionTable31RenderedTest, RunsEndToEndThroughRenderedImages) {
     EXPECT_LE(number(clean, "hidden_cameras"), 4.0 - number(clean, "ball_detections") + 0.25)
         << method << ": a camera with a blocked view rarely finds the ball";
     // At 1% outliers nearly every frame has >= 2 true detections: the mean error is that of
-    // triangulating detector centroids (sub-pixel, ~0.3-0.5 cm at 3.5 m) plus a rare partial
-    // occlusion. 2 cm (half a ball diameter) is well above that and far below a gross error
-    // (10 cm), which a single outlier accepted in 40 frames would already push the mean past.
+    // triangulating detector centroids (sub-pixel; measured 0.3 cm, mostly a bias common to all
+    // views). 2 cm (half a ball diameter) is ~6x that; it fails if a frame or two are tens of
+    // centimetres off (e.g. one accepted outlier 70 cm off in 40 frames).
     EXPECT_LT(number(clean, "error_cm"), 2.0) << method;
     EXPECT_LT(number(clean, "error_median_cm"), 1.0) << method;
     EXPECT_LT(number(clean, "failure_rate"), 0.1) << method;
