@@ -12,6 +12,13 @@ params:
   policy: promp
   demos: 8
   demo_seed: 1
+  # The teacher's demonstrations are all the ProMP knows about where the ball goes: a consistent
+  # teacher hits at mid-stroke (swing = follow-through, so every demonstration hits at phase 0.5,
+  # the Gaussian prior's mean) and aims at one region (target sd 5 cm, flight 0.50-0.55 s). With
+  # the defaults (swing 0.35-0.45 s, follow 0.35 s, target sd 12 cm, flight 0.45-0.6 s) the
+  # best cell returned 22/60 instead of 45/60 (development seed 7777; README).
+  teacher: {swing_min_s: 0.4, swing_max_s: 0.4, follow_s: 0.4, target_sd_m: 0.05,
+            flight_time_min_s: 0.5, flight_time_max_s: 0.55}
   basis: {num_rbf: 8, rbf_width: 0.1, poly_degree: 1}
   learning: map
   forecaster: physics

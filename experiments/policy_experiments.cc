@@ -16,9 +16,22 @@
 // pipeline, which this runner does not wire yet).
 //
 // Metrics per trial (one gun launch): hit_rate, success_rate and dangerous from sim/'s judge,
-// refused (the policy never moved: below the likelihood threshold or no plan), plan_ms (mean wall
-// time of one re-planning cycle).
-#include <chrono>
+// refused (the policy never moved: below the likelihood threshold or no plan), double_hits (the
+// judge counted more than one racket contact), and where a hit ball went: landing_x_m /
+// landing_y_m where it first came down through the playing surface's height after the hit (on
+// or off the table; NaN without a hit or if it never came down), net_fault (hit, but it never
+// crossed the net plane above the table), hit_offset_cm (ball centre to blade centre in the face
+// plane at the hit: the controller's tracking error plus the plan's), hit_phase (the executed
+// plan's most likely hitting phase z; NaN for the teacher). No wall-clock timing:
+// results depend only on the config and seed (the re-planning latency is policy_bench's).
+//
+// bootstrap: {resamples: N, sample_trials: M} (thesis fig. 2.11): N resamples of M trials drawn
+// with replacement from the cell's trials; the cell's summary row (stat "all") gains the
+// resampled 5th and 95th percentiles of hit and success rate, and rows with stat "bootstrap"
+// give the histogram: for each rate k/M, the fraction of resamples with that hit rate
+// (hit_freq) and success rate (success_freq). The resampling stream is fixed (seed
+// bootstrap.seed), so the histograms depend only on the trials.
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <mutex>
@@ -142,12 +155,55 @@ TeacherArm worldArm(const World& world) {
   return arm;
 }
 
+// Follows the ball after the robot's first hit: blade-centre offset at the hit and where the ball
+// comes down through the playing surface's height.
+class StrokeProbe {
+ public:
+  void observe(const Episode& episode) {
+    const World& w = episode.world();
+    const EpisodeOutcome& o = episode.judge().outcome();
+    if (!o.hit) return;
+    const BallState ball = w.ball();
+    if (!hit_seen_) {
+      hit_seen_ = true;
+      const Eigen::Isometry3d X_WR = w.racketPose(kRobot);
+      const Eigen::Vector3d d = ball.p_W - X_WR.translation();
+      const Eigen::Vector3d n = X_WR.linear().col(2);
+      hit_offset_m_ = (d - d.dot(n) * n).norm();
+      return;
+    }
+    const double z_surface = w.tableHeight() + w.ballParams().radius_m;
+    if (!landed_ && ball.v_W.z() < 0.0 && ball.p_W.z() <= z_surface) {
+      landed_ = true;
+      landing_ = ball.p_W.head<2>();
+    }
+  }
+  // hit_offset_cm, landing_x_m, landing_y_m, net_fault (NaN where undefined).
+  void append(const EpisodeOutcome& o, TrialRecord* record) const {
+    const double nan = std::nan("");
+    record->push_back(hit_seen_ ? 100.0 * hit_offset_m_ : nan);
+    // A table contact is where the judge saw it; otherwise where it passed the surface's height.
+    const bool down = o.landed || landed_;
+    const Eigen::Vector2d p = o.landed ? Eigen::Vector2d(o.landing_point_W.head<2>()) : landing_;
+    record->push_back(down ? p.x() : nan);
+    record->push_back(down ? p.y() : nan);
+    record->push_back(o.hit ? double(!o.crossed_net) : nan);
+  }
+
+ private:
+  bool hit_seen_ = false;
+  bool landed_ = false;
+  double hit_offset_m_ = 0.0;
+  Eigen::Vector2d landing_ = Eigen::Vector2d::Zero();
+};
+
 struct TeacherRun {
   EpisodeOutcome outcome;
   bool planned = false;
   std::vector<double> t_s;
   std::vector<RobotJoints> q, qd;
   std::vector<BallObservation> ball;
+  StrokeProbe probe;
 };
 
 // One gun launch returned by the teacher in MuJoCo, recorded at the control rate.
@@ -171,6 +227,7 @@ TeacherRun runTeacher(const Setup& setup, std::mt19937_64& rng, bool record) {
   const double control_dt = 1.0 / setup.episode.control_rate_hz;
   double next_record = 0.0;
   while (episode.step()) {
+    run.probe.observe(episode);
     if (record && episode.world().time() + 1e-9 >= next_record) {
       run.t_s.push_back(episode.world().time());
       run.q.push_back(episode.world().armQ(kRobot));
@@ -237,12 +294,18 @@ DemoSet recordDemonstrations(const Setup& setup) {
   return set;
 }
 
-// The judge's fault kinds, each as a 0/1 per trial.
-TrialRecord withFaults(TrialRecord record, const EpisodeOutcome& o) {
-  record.push_back(o.torque_limit_steps > 0);
-  record.push_back(o.speed_limit_steps > 0);
-  record.push_back(o.position_limit_steps > 0);
-  record.push_back(o.table_contact_steps > 0);
+// One trial's metrics, in metrics() order.
+TrialRecord trialRecord(const EpisodeOutcome& o, bool refused, const StrokeProbe& probe) {
+  TrialRecord record{double(o.hit),
+                     double(o.success),
+                     double(o.dangerous()),
+                     double(refused),
+                     double(o.racket_hits > 1),
+                     double(o.torque_limit_steps > 0),
+                     double(o.speed_limit_steps > 0),
+                     double(o.position_limit_steps > 0),
+                     double(o.table_contact_steps > 0)};
+  probe.append(o, &record);
   return record;
 }
 
@@ -288,6 +351,27 @@ class TableTennis final : public Experiment {
     g.topspin_radps = Distribution::uniform(gun.number("topspin_radps", 0.0),
                                             gun.number("topspin_spread_radps", 30.0, 0.0));
     g.sidespin_radps = Distribution::uniform(0.0, gun.number("sidespin_spread_radps", 20.0, 0.0));
+    // The teacher's aim and its spread (policies/teacher_policy.h's TeacherConfig).
+    const Params teacher = p.section("teacher");
+    TeacherConfig& t = setup_.teacher;
+    const std::vector<double> target =
+        teacher.numbers("target_m", std::vector<double>{t.target_W.x(), t.target_W.y()});
+    if (target.size() != 2) teacher.fail("target_m", "expected [x, y] in metres");
+    t.target_W = Eigen::Vector3d(target[0], target[1], 0.0);
+    t.target_sd_m = teacher.number("target_sd_m", t.target_sd_m, 0.0);
+    t.flight_time_min_s = teacher.number("flight_time_min_s", t.flight_time_min_s, 0.05);
+    t.flight_time_max_s = teacher.number("flight_time_max_s", t.flight_time_max_s, t.flight_time_min_s);
+    t.swing_min_s = teacher.number("swing_min_s", t.swing_min_s, 0.05);
+    t.swing_max_s = teacher.number("swing_max_s", t.swing_max_s, t.swing_min_s);
+    t.follow_s = teacher.number("follow_s", t.follow_s, 0.05);
+    t.posture_sd_rad = teacher.number("posture_sd_rad", t.posture_sd_rad, 0.0);
+    t.ready_sd_rad = teacher.number("ready_sd_rad", t.ready_sd_rad, 0.0);
+    t.hit.plane_distance_m = teacher.number("plane_distance_m", t.hit.plane_distance_m, 0.0);
+    t.plane_distance_sd_m = teacher.number("plane_distance_sd_m", t.plane_distance_sd_m, 0.0);
+    const Params bootstrap = p.section("bootstrap");
+    bootstrap_resamples_ = static_cast<int>(bootstrap.integer("resamples", 0, 0, 1000000));
+    bootstrap_trials_ = static_cast<int>(bootstrap.integer("sample_trials", 50, 1, 100000));
+    bootstrap_seed_ = static_cast<std::uint64_t>(bootstrap.integer("seed", 0, 0));
     setup_.episode.judge.robot = kRobot;
     setup_.episode.max_duration_s = p.number("max_duration_s", 2.0, 0.5);
   }
@@ -297,11 +381,16 @@ class TableTennis final : public Experiment {
             {"success_rate", MetricSpec::Kind::kRate},
             {"dangerous", MetricSpec::Kind::kRate},
             {"refused", MetricSpec::Kind::kRate},
-            {"plan_ms", MetricSpec::Kind::kMean},
+            {"double_hits", MetricSpec::Kind::kRate},
             {"torque_fault", MetricSpec::Kind::kRate},
             {"speed_fault", MetricSpec::Kind::kRate},
             {"position_fault", MetricSpec::Kind::kRate},
-            {"table_fault", MetricSpec::Kind::kRate}};
+            {"table_fault", MetricSpec::Kind::kRate},
+            {"hit_offset_cm", MetricSpec::Kind::kMean},
+            {"landing_x_m", MetricSpec::Kind::kMean},
+            {"landing_y_m", MetricSpec::Kind::kMean},
+            {"net_fault", MetricSpec::Kind::kRate},
+            {"hit_phase", MetricSpec::Kind::kMean}};
   }
 
   void prepare(std::mt19937_64&) override {
@@ -333,12 +422,56 @@ class TableTennis final : public Experiment {
     }
   }
 
+  std::vector<ResultRow> aggregate(const std::vector<TrialRecord>& trials) const override {
+    std::vector<ResultRow> rows = Experiment::aggregate(trials);
+    if (bootstrap_resamples_ == 0 || trials.empty()) return rows;
+    rows.front().columns.insert(rows.front().columns.begin(), {"stat", std::string("all")});
+    // Counts of k hits / successes among bootstrap_trials_ resampled trials.
+    const int m = bootstrap_trials_;
+    std::vector<int> hits(m + 1, 0), successes(m + 1, 0);
+    std::vector<double> hit_rates, success_rates;
+    std::mt19937_64 rng = makeRng(bootstrap_seed_, {0x626f6f74u});
+    std::uniform_int_distribution<std::size_t> pick(0, trials.size() - 1);
+    for (int r = 0; r < bootstrap_resamples_; ++r) {
+      int h = 0, s = 0;
+      for (int i = 0; i < m; ++i) {
+        const TrialRecord& t = trials[pick(rng)];
+        h += t[0] == 1.0;
+        s += t[1] == 1.0;
+      }
+      ++hits[h];
+      ++successes[s];
+      hit_rates.push_back(double(h) / m);
+      success_rates.push_back(double(s) / m);
+    }
+    auto percentile = [](std::vector<double> v, double q) {
+      const std::size_t i = static_cast<std::size_t>(std::floor(q * (v.size() - 1)));
+      std::nth_element(v.begin(), v.begin() + i, v.end());
+      return v[i];
+    };
+    ResultRow& all = rows.front();
+    all.add("hit_rate_boot_p05", percentile(hit_rates, 0.05));
+    all.add("hit_rate_boot_p95", percentile(hit_rates, 0.95));
+    all.add("success_rate_boot_p05", percentile(success_rates, 0.05));
+    all.add("success_rate_boot_p95", percentile(success_rates, 0.95));
+    for (int k = 0; k <= m; ++k) {
+      if (hits[k] == 0 && successes[k] == 0) continue;
+      ResultRow row;
+      row.add("stat", std::string("bootstrap"));
+      row.add("rate", double(k) / m);
+      row.add("hit_freq", double(hits[k]) / bootstrap_resamples_);
+      row.add("success_freq", double(successes[k]) / bootstrap_resamples_);
+      rows.push_back(std::move(row));
+    }
+    return rows;
+  }
+
   TrialRecord runTrial(std::int64_t, std::mt19937_64& rng) const override {
     if (setup_.policy == "teacher") {
       const TeacherRun run = runTeacher(setup_, rng, false);
-      const EpisodeOutcome& o = run.outcome;
-      return withFaults({double(o.hit), double(o.success), double(o.dangerous()),
-                         double(!run.planned), std::nan("")}, o);
+      TrialRecord record = trialRecord(run.outcome, !run.planned, run.probe);
+      record.push_back(std::nan(""));
+      return record;
     }
     Episode episode(setup_.episode);
     episode.reset(rng);
@@ -348,26 +481,22 @@ class TableTennis final : public Experiment {
     episode.setRobotDesired([&](double t) { return robot.desired(t); });
     episode.setFrameCallback([&](const CameraFrame& f, const World& w) { observer.onFrame(f, w); });
     policy.reset(robot);
-    double plan_s = 0.0;
-    int plans = 0;
+    StrokeProbe probe;
     while (episode.step()) {
+      probe.observe(episode);
       observer.setNow(episode.world().time());
-      const int before = policy.planCount();
-      const auto start = std::chrono::steady_clock::now();
       policy.update(robot, observer);
-      if (policy.planCount() != before) {
-        plan_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        plans += policy.planCount() - before;
-      }
     }
-    const EpisodeOutcome& o = episode.judge().outcome();
-    return withFaults({double(o.hit), double(o.success), double(o.dangerous()),
-                       double(!policy.executed()), plans > 0 ? 1e3 * plan_s / plans : std::nan("")},
-                      o);
+    TrialRecord record = trialRecord(episode.judge().outcome(), !policy.executed(), probe);
+    record.push_back(policy.executed() ? policy.executedPlan().z_hit : std::nan(""));
+    return record;
   }
 
  private:
   Setup setup_;
+  int bootstrap_resamples_ = 0;
+  int bootstrap_trials_ = 50;
+  std::uint64_t bootstrap_seed_ = 0;
   std::shared_ptr<const StrikingModel> model_;
   std::shared_ptr<const BallForecaster> forecaster_;
 };
