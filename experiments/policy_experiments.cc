@@ -248,6 +248,7 @@ struct DemoSet {
   int segmented = 0;  // of those, segmented
   double mean_duration_s = 0.0;
   double sd_duration_s = 0.0;
+  double mean_hit_phase = 0.0;  // (t_hit - t_a) / (t_b - t_a) over the kept demonstrations
 };
 
 DemoSet recordDemonstrations(const Setup& setup) {
@@ -283,12 +284,14 @@ DemoSet recordDemonstrations(const Setup& setup) {
       d.y.row(k) = run.q[seg->begin + k].transpose();
     }
     durations.push_back(seg->t_end_s - seg->t_begin_s);
+    set.mean_hit_phase += (*t_hit - seg->t_begin_s) / (seg->t_end_s - seg->t_begin_s);
     set.demos.push_back(std::move(d));
   }
   if (!durations.empty()) {
     double sum = 0.0, sq = 0.0;
     for (double d : durations) sum += d;
     set.mean_duration_s = sum / durations.size();
+    set.mean_hit_phase /= durations.size();
     for (double d : durations) sq += (d - set.mean_duration_s) * (d - set.mean_duration_s);
     set.sd_duration_s = durations.size() > 1 ? std::sqrt(sq / (durations.size() - 1)) : 0.0;
   }
@@ -396,7 +399,8 @@ class TableTennis final : public Experiment {
 
   void prepare(std::mt19937_64&) override {
     if (setup_.policy == "teacher") return;
-    const DemoSet set = recordDemonstrations(setup_);
+    demos_ = recordDemonstrations(setup_);
+    const DemoSet& set = demos_;
     if (static_cast<int>(set.demos.size()) < std::min(6, setup_.demos)) {
       throw std::runtime_error(checkMessage(
           "table_tennis: only ", set.demos.size(), " usable demonstrations in ", set.attempts,
@@ -423,6 +427,12 @@ class TableTennis final : public Experiment {
 
   std::vector<ResultRow> aggregate(const std::vector<TrialRecord>& trials) const override {
     std::vector<ResultRow> rows = Experiment::aggregate(trials);
+    if (setup_.policy == "promp") {
+      // What the ProMP was trained from.
+      rows.front().add("demos", double(demos_.demos.size()));
+      rows.front().add("demo_duration_s", demos_.mean_duration_s);
+      rows.front().add("demo_hit_phase", demos_.mean_hit_phase);
+    }
     if (bootstrap_resamples_ == 0 || trials.empty()) return rows;
     rows.front().columns.insert(rows.front().columns.begin(), {"stat", std::string("all")});
     // Counts of k hits / successes among bootstrap_trials_ resampled trials.
@@ -496,6 +506,7 @@ class TableTennis final : public Experiment {
   int bootstrap_resamples_ = 0;
   int bootstrap_trials_ = 50;
   std::uint64_t bootstrap_seed_ = 0;
+  DemoSet demos_;
   std::shared_ptr<const StrikingModel> model_;
   std::shared_ptr<const BallForecaster> forecaster_;
 };

@@ -29,7 +29,7 @@ std::string text(const ResultRow& row, const std::string& name) {
   return "";
 }
 
-TEST(PolicyTable23, CiSizedRunKeepsTheThesisOrderingOfHitRates) {
+TEST(PolicyTable23, CiSizedRunKeepsTheThesisOrderingAndTargets) {
   testing::TempDir dir;
   RunOptions options;
   options.config_path = std::string(TTLAB_TEST_SOURCE_DIR) + "/configs/table_2_3.yaml";
@@ -48,8 +48,10 @@ TEST(PolicyTable23, CiSizedRunKeepsTheThesisOrderingOfHitRates) {
       EXPECT_LE(number(row, std::string(m) + "_ci95_lo"), number(row, m));
       EXPECT_GE(number(row, std::string(m) + "_ci95_hi"), number(row, m));
     }
-    // Executed dangerous trajectories are rare (measured: 0 in 800 trials at 200 per cell).
+    // Executed dangerous trajectories are rare (measured: 0 in 2000 trials at 500 per cell).
     EXPECT_LE(number(row, "dangerous"), 2.0 / 16.0);
+    // Issue #3: no double hit in any stroke (the judge counts every racket contact).
+    EXPECT_EQ(number(row, "double_hits"), 0.0);
   }
   ASSERT_EQ(cells.size(), 4u) << "cells are named replanning/hit_prior";
   const ResultRow& best = *cells.at("true/gaussian");
@@ -65,8 +67,31 @@ TEST(PolicyTable23, CiSizedRunKeepsTheThesisOrderingOfHitRates) {
   // The thesis's worst cell (no re-planning, uniform prior) is below its best.
   EXPECT_LT(number(worst, "hit_rate"), number(best, "hit_rate_ci95_hi"));
   EXPECT_LT(number(worst, "hit_rate_ci95_lo"), number(best, "hit_rate"));
-  // Success: our measured level (0.45 [0.38, 0.52] at 200 trials), not the thesis's 68%.
-  EXPECT_GE(number(best, "success_rate_ci95_hi"), 0.3);
+  // Thesis target for the best cell: success >= 70%, within the run's 95% interval.
+  EXPECT_GE(number(best, "success_rate_ci95_hi"), 0.70);
+  // The Gaussian prior raises the success rate with re-planning (thesis: 9.1% -> 67.7%): the
+  // best cell is not below the uniform-prior cell beyond their intervals.
+  const ResultRow& uniform = *cells.at("true/uniform");
+  EXPECT_GE(number(best, "success_rate_ci95_hi"), number(uniform, "success_rate"));
+}
+
+TEST(PolicyTable23, ResultsDependOnlyOnConfigAndSeed) {
+  // No wall-clock quantity may reach the results: the same config and seed give byte-identical
+  // results.csv and trials.csv, whatever the number of worker threads.
+  std::string files[2];
+  for (int run = 0; run < 2; ++run) {
+    testing::TempDir dir;
+    RunOptions options;
+    options.config_path = std::string(TTLAB_TEST_SOURCE_DIR) + "/configs/table_2_3.yaml";
+    options.out_dir = dir.str();
+    options.overrides = {"trials=3", "sweep.replanning=[true]", "sweep.hit_prior=[gaussian]"};
+    options.jobs = run + 1;
+    options.progress = false;
+    runExperimentConfig(options);
+    files[run] = testing::slurp(dir / "results.csv") + testing::slurp(dir / "trials.csv");
+  }
+  EXPECT_FALSE(files[0].empty());
+  EXPECT_EQ(files[0], files[1]);
 }
 
 }  // namespace
