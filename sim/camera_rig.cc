@@ -23,8 +23,10 @@ std::string formatVector(const double* values, int n) {
   std::string out;
   char buffer[32];
   for (int i = 0; i < n; ++i) {
-    // Adding +0.0 turns -0 into 0, which reads better and compiles the same.
-    std::snprintf(buffer, sizeof(buffer), "%.17g", values[i] + 0.0);
+    // Adding +0.0 turns -0 into 0, which reads better and compiles the same. 15 significant
+    // digits (DBL_DIG) keep the pose to ~1e-15 relative while hiding the last-bit differences
+    // between builds with and without FMA, so the committed models/cameras.xml matches every build.
+    std::snprintf(buffer, sizeof(buffer), "%.15g", values[i] + 0.0);
     if (i > 0) out += ' ';
     out += buffer;
   }
