@@ -2,7 +2,7 @@
 # forecaster (experiments/policy_forecasters.h), at the gun setting the learned ball models were
 # trained on (6.0 m/s) and at a faster one they never saw (6.6 m/s; the striking ProMP's
 # demonstrations are recorded at each cell's gun, as the policy needs). The ball ProMP and the
-# TVAE learn at prepare() from `ball_model.flights` gun flights recorded in MuJoCo at
+# TVAE learn at prepare() from `ball_model.promp.flights` / `ball_model.flights` gun flights recorded in MuJoCo at
 # `ball_model.train_gun`, the same flights in every cell.
 experiment: table_tennis
 description: "Best policy with each ball model (thesis section 4.4.4)"
@@ -24,13 +24,13 @@ params:
   gun: {speed_mps: 6.0, speed_spread_mps: 0.3, elevation_rad: 0.35, elevation_spread_rad: 0.05}
   ball_model:
     seed: 1
-    flights: 300
+    flights: 400
     flight_s: 2.0
     min_z_m: 0.6
     train_gun: {speed_mps: 6.0}
-    promp: {num_rbf: 20, rbf_width: 0.03, poly_degree: 1, span_s: 2.0}
+    promp: {flights: 80, num_rbf: 20, rbf_width: 0.03, poly_degree: 1, span_s: 2.0}
     tvae: {horizon_steps: 361, hidden_units: 128, latent_dim: 16}
-    training: {max_epochs: 60, patience: 10, threads: 1}
+    training: {max_epochs: 150, patience: 20, threads: 1}
 reference:
   source: "Thesis, section 4.4.4 (TVAE 98.9% vs ball ProMP 96.7% hit rate)"
   rows:

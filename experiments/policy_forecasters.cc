@@ -25,6 +25,7 @@ PolicyForecasterSetup PolicyForecasterSetup::read(const Params& p) {
   if (g.has("elevation_rad")) s.train_elevation_rad = g.number("elevation_rad", std::nullopt, -1.5, 1.5);
   if (g.has("azimuth_rad")) s.train_azimuth_rad = g.number("azimuth_rad", std::nullopt, -1.5, 1.5);
   const Params pr = b.section("promp");
+  s.promp_flights = static_cast<int>(pr.integer("flights", s.promp_flights, 2, 1000000));
   s.promp.basis.num_rbf = static_cast<int>(pr.integer("num_rbf", s.promp.basis.num_rbf, 0, 100));
   s.promp.basis.rbf_width = pr.number("rbf_width", s.promp.basis.rbf_width, 1e-6);
   s.promp.basis.poly_degree =
@@ -105,7 +106,8 @@ std::shared_ptr<const BallForecaster> makePolicyForecaster(const PolicyForecaste
   if (setup.train_elevation_rad) train.gun.elevation_rad.mean = *setup.train_elevation_rad;
   if (setup.train_azimuth_rad) train.gun.azimuth_rad.mean = *setup.train_azimuth_rad;
   const std::vector<SampledTrajectory> flights =
-      recordGunFlights(train, vision, setup.flights, setup.flight_s, setup.min_z_m,
+      recordGunFlights(train, vision, setup.kind == "promp" ? setup.promp_flights : setup.flights,
+                       setup.flight_s, setup.min_z_m,
                        deriveSeed(setup.seed, {1}));
   if (setup.kind == "promp") {
     return std::make_shared<const BallProMPForecaster>(

@@ -2,8 +2,8 @@
 // chosen by the `forecaster` param (thesis section 4.4.4):
 //   physics, ekf  core's spin-free flight models; nothing to learn.
 //   promp         a ball ProMP (core/promp_ball_forecaster.h) learned with Algorithm 1 from
-//                 recorded gun flights.
-//   tvae          the TVAE (core/nn/tvae.h) trained on recorded gun flights, or loaded from
+//                 `promp.flights` recorded gun flights (80, as in section 2.2.3).
+//   tvae          the TVAE (core/nn/tvae.h) trained on `flights` recorded gun flights, or loaded from
 //                 `ball_model.tvae_model`.
 // Recorded flights: gun launches in sim/'s Episode with the robot parked out of the ball's way,
 // the ball seen at every camera frame from the launch for `flight_s` through the runner's
@@ -25,7 +25,7 @@
 // Params (strict), all under `ball_model` except `forecaster`:
 //   forecaster: physics | ekf | tvae | promp
 //   ball_model: {seed, flights, flight_s, min_z_m, train_gun: {speed_mps, elevation_rad, azimuth_rad},
-//                promp: {num_rbf, rbf_width, poly_degree, span_s, max_launch_lead_s},
+//                promp: {flights, num_rbf, rbf_width, poly_degree, span_s, max_launch_lead_s},
 //                tvae: {horizon_steps, hidden_units, hidden_layers, latent_dim, ...},
 //                training: {max_epochs, batch_size, ...}, tvae_model, tvae_samples}
 #pragma once
@@ -60,6 +60,7 @@ struct PolicyForecasterSetup {
   double flight_s = 2.0;
   double min_z_m = 0.6;
   std::optional<double> train_speed_mps, train_elevation_rad, train_azimuth_rad;
+  int promp_flights = 80;
   BallProMPConfig promp;
   nn::TvaeConfig tvae;
   nn::NnTrainOptions training;

@@ -52,6 +52,7 @@ TEST(PolicyBallModels, LearnedBallModelsDriveTheBestPolicy) {
   options.overrides = {"trials=12",
                        "sweep.forecaster=[promp, tvae]",
                        "params.ball_model.flights=60",
+                       "params.ball_model.promp.flights=60",
                        "params.ball_model.tvae.hidden_units=32",
                        "params.ball_model.tvae.latent_dim=8",
                        "params.ball_model.training.max_epochs=3"};
