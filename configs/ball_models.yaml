@@ -29,7 +29,7 @@ params:
     min_z_m: 0.6
     train_gun: {speed_mps: 6.0}
     promp: {flights: 80, num_rbf: 20, rbf_width: 0.03, poly_degree: 1, span_s: 2.0}
-    tvae: {horizon_steps: 361, hidden_units: 128, latent_dim: 16}
+    tvae: {horizon_steps: 361, hidden_units: 128, latent_dim: 16, prior_path_weight: 0.5}
     training: {max_epochs: 150, patience: 20, threads: 1}
 reference:
   source: "Thesis, section 4.4.4 (TVAE 98.9% vs ball ProMP 96.7% hit rate)"
