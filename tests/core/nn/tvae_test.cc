@@ -250,6 +250,23 @@ TEST(TvaeTest, ZOnlyDecoderVariantTrainsAndPredicts) {
   EXPECT_LT(meanError(m, data, 100, 120, 30), 0.5 * holdError(data, 100, 120, 30));
 }
 
+TEST(TvaeTest, PriorPathWeightTrainsOnPredictionTimeLatents) {
+  auto data = testing::makeFlights(120, kSteps, 0.01, 9);
+  std::vector<SampledTrajectory> train(data.noisy.begin(), data.noisy.begin() + 100);
+  TvaeConfig c = smallConfig();
+  NnTrainOptions o = quickOptions();
+  o.max_epochs = 30;
+  c.prior_path_weight = 1.5;
+  EXPECT_THROW(TvaeForecaster::train(train, c, o), std::invalid_argument);
+  c.prior_path_weight = 1.0;
+  TrainReport r;
+  const TvaeForecaster m = TvaeForecaster::train(train, c, o, &r);
+  // The objective is then the decoder's likelihood under z ~ q(z | observed part) only: it must
+  // still train, and its forecasts must beat holding the last observation (as the ELBO's do).
+  EXPECT_LT(r.best_validation_loss, r.epochs.front().validation_loss);
+  EXPECT_LT(meanError(m, data, 100, 120, 30), holdError(data, 100, 120, 30));
+}
+
 TEST(TvaeTest, RejectsGridsItCannotRepresent) {
   const Trained& t = trained();
   auto rng = makeRng(8, {});
