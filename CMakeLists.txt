@@ -15,7 +15,11 @@ endif()
 
 option(TTLAB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 if(TTLAB_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # Configured as a Debug build so Eigen's and the standard library's assertions stay on (no
+  # NDEBUG); -O1 -g1 (appended, so they win over Debug's -O0 -g) keep the sanitized suite and its
+  # compilation fast enough for CI while reports still name file and line.
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
+                      -O1 -g1)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

@@ -46,9 +46,9 @@ case "$cmd" in
     install_missing
     build build
     (cd build && ctest --output-on-failure -j "$jobs" --timeout 1500)
-    if [ "${TTLAB_SANITIZE:-}" = "1" ]; then
+    if [ "${CI:-}" = "true" ] || [ "${TTLAB_SANITIZE:-}" = "1" ]; then
       # AddressSanitizer + UndefinedBehaviorSanitizer over the unit tests (not the experiment runs).
-      configure build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTTLAB_SANITIZE=ON
+      configure build-asan -DCMAKE_BUILD_TYPE=Debug -DTTLAB_SANITIZE=ON
       cmake --build build-asan -j "$jobs" --target unit_tests
       (cd build-asan && ASAN_OPTIONS=detect_leaks=0 ctest --output-on-failure -j "$jobs" \
         --timeout 1500 -L '^(core|core_nn|vision|sim|policies)$')
