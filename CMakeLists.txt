@@ -23,10 +23,11 @@ if(TTLAB_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# The real-time kernels (ProMP conditioning's rank-D update, detection) are 2-3x faster with
-# AVX2/FMA than with x86-64's SSE2 baseline. x86-64-v3 (AVX2, FMA: Intel since 2013, AMD since 2015) rather
-# than -march=native, so that every such machine runs the same code and gets the same numbers;
-# a host without it keeps the baseline, and -DTTLAB_ARCH= forces the baseline anywhere.
+# The real-time kernels are arithmetic-bound: ProMP joint-space conditioning (a rank-D update of
+# Sigma_w) runs ~2x faster with AVX2/FMA than with x86-64's SSE2 baseline (README, "ProMPs").
+# x86-64-v3 (AVX2, FMA: Intel since 2013, AMD since 2015) rather than -march=native, so that every
+# such machine runs the same code and gets the same numbers; a host without it keeps the baseline,
+# and -DTTLAB_ARCH= forces the baseline anywhere.
 include(CheckCXXSourceRuns)
 check_cxx_source_runs("int main() { return __builtin_cpu_supports(\"avx2\") && __builtin_cpu_supports(\"fma\") ? 0 : 1; }"
                       TTLAB_HOST_HAS_AVX2_FMA)
