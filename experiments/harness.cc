@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <exception>
 #include <filesystem>
+#include <limits>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -346,8 +347,11 @@ RunSummary runExperimentConfig(const RunOptions& options) {
     if (cells[c]->resumed) continue;
     for (std::int64_t t = 0; t < config.trials; ++t) tasks.emplace_back(static_cast<int>(c), t);
   }
+  // A failing trial stops the run, and the error reported is that of the first failing task in
+  // queue order, whatever the thread count: tasks are taken in increasing order, so when task f
+  // fails every task before it is already taken and runs to the end; only later ones are skipped.
   std::atomic<std::size_t> next{0};
-  std::atomic<bool> failed{false};
+  std::atomic<std::size_t> first_failed{std::numeric_limits<std::size_t>::max()};
   std::mutex error_mutex;
   std::exception_ptr error;
   std::string error_where;
@@ -355,9 +359,9 @@ RunSummary runExperimentConfig(const RunOptions& options) {
                     static_cast<std::int64_t>(tasks.size()), options.progress);
 
   auto worker = [&] {
-    while (!failed.load() && !(options.cancel != nullptr && options.cancel->load())) {
+    while (!(options.cancel != nullptr && options.cancel->load())) {
       const std::size_t i = next.fetch_add(1);
-      if (i >= tasks.size()) return;
+      if (i >= tasks.size() || i > first_failed.load()) return;
       const auto [c, t] = tasks[i];
       CellState& state = *cells[static_cast<std::size_t>(c)];
       const SweepCell& cell = config.cells[static_cast<std::size_t>(c)];
@@ -391,12 +395,12 @@ RunSummary runExperimentConfig(const RunOptions& options) {
         }
       } catch (...) {
         std::lock_guard<std::mutex> lock(error_mutex);
-        if (!error) {
+        if (i < first_failed.load()) {
           error = std::current_exception();
           error_where = "cell " + std::to_string(cell.index) + " (" + cellLabel(cell) +
                         "), trial " + std::to_string(t);
+          first_failed = i;
         }
-        failed = true;
       }
     }
   };
