@@ -9,8 +9,10 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <unistd.h>
@@ -224,14 +226,34 @@ TEST_F(CameraRigTest, TheWorldLoadsGeneratedRigsInPlaceOfItsCameras) {
   }
 }
 
+// The text with every number replaced by '#', and the numbers in order.
+std::pair<std::string, std::vector<double>> splitNumbers(const std::string& text) {
+  static const std::regex number(R"(-?[0-9]+(\.[0-9]+)?(e[-+]?[0-9]+)?)");
+  std::pair<std::string, std::vector<double>> out;
+  out.first = std::regex_replace(text, number, "#");
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), number); it != std::sregex_iterator();
+       ++it) {
+    out.second.push_back(std::stod(it->str()));
+  }
+  return out;
+}
+
 TEST(CeilingRigTest, DefaultCamerasXmlIsTheGeneratedFourCameraRig) {
   // models/cameras.xml is the output of rigToMjcf(makeCeilingRig({})); regenerate it with
   // `ttlab rig --cameras 4 --out models` (rig.yaml there is not needed) if the defaults change.
+  // The numbers are compared to 1e-12 (poses are O(1) m and unit vectors): builds with other
+  // optimisation or FMA settings differ in the last printed digit, a changed rig by far more.
   std::ifstream file(std::string(TTLAB_MODELS_DIR) + "/cameras.xml");
   ASSERT_TRUE(file.good());
   std::stringstream text;
   text << file.rdbuf();
-  EXPECT_EQ(text.str(), rigToMjcf(makeCeilingRig(CeilingRigOptions{})));
+  const auto [committed_text, committed] = splitNumbers(text.str());
+  const auto [generated_text, generated] = splitNumbers(rigToMjcf(makeCeilingRig(CeilingRigOptions{})));
+  EXPECT_EQ(committed_text, generated_text);
+  ASSERT_EQ(committed.size(), generated.size());
+  for (std::size_t i = 0; i < committed.size(); ++i) {
+    EXPECT_NEAR(committed[i], generated[i], 1e-12) << "number " << i;
+  }
 }
 
 }  // namespace
