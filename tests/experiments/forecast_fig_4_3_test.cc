@@ -12,27 +12,6 @@
 namespace ttlab::experiments {
 namespace {
 
-double number(const ResultRow& row, const std::string& name) {
-  for (const auto& [k, v] : row.columns) {
-    if (k == name) {
-      return std::holds_alternative<double>(v) ? std::get<double>(v)
-                                               : std::stod(std::get<std::string>(v));
-    }
-  }
-  ADD_FAILURE() << "no column " << name;
-  return std::nan("");
-}
-
-std::string text(const ResultRow& row, const std::string& name) {
-  for (const auto& [k, v] : row.columns) {
-    if (k == name) {
-      return std::holds_alternative<std::string>(v) ? std::get<std::string>(v)
-                                                    : std::to_string(std::get<double>(v));
-    }
-  }
-  return "";
-}
-
 // CI size: 100 training flights, 30 test flights, 10 epochs of small networks. The networks are
 // far from trained at this size (the TVAE's error is tens of cm), so the tests check the
 // orderings that do not depend on training quality; README has the thesis-size results.
@@ -58,10 +37,10 @@ class Fig43Test : public ::testing::Test {
     testing::TempDir dir;
     const RunSummary s = run("fig_4_3.yaml", kCiOverrides, dir.str());
     for (const ResultRow& row : s.rows) {
-      const std::string key = text(row, "dataset") + "/" + text(row, "model") + "/" +
-                              std::to_string(std::lround(number(row, "horizon_steps")));
-      error_[key] = number(row, "mean_error_cm");
-      loglik_[key] = number(row, "loglik_truth");
+      const std::string key = testing::columnText(row, "dataset") + "/" + testing::columnText(row, "model") + "/" +
+                              std::to_string(std::lround(testing::columnNumber(row, "horizon_steps")));
+      error_[key] = testing::columnNumber(row, "mean_error_cm");
+      loglik_[key] = testing::columnNumber(row, "loglik_truth");
     }
   }
   static double error(const std::string& dataset, const std::string& model, int h) {
@@ -120,9 +99,9 @@ TEST(Fig44Test, ErrorFallsWithMoreObservationsAndRunsAreDeterministic) {
   ASSERT_EQ(s1.rows.size(), 4u);
   std::map<std::string, double> e;
   for (std::size_t i = 0; i < s1.rows.size(); ++i) {
-    EXPECT_EQ(number(s1.rows[i], "mean_error_cm"), number(s2.rows[i], "mean_error_cm"));
-    e[text(s1.rows[i], "model") + std::to_string(std::lround(number(s1.rows[i], "observed_steps")))] =
-        number(s1.rows[i], "mean_error_cm");
+    EXPECT_EQ(testing::columnNumber(s1.rows[i], "mean_error_cm"), testing::columnNumber(s2.rows[i], "mean_error_cm"));
+    e[testing::columnText(s1.rows[i], "model") + std::to_string(std::lround(testing::columnNumber(s1.rows[i], "observed_steps")))] =
+        testing::columnNumber(s1.rows[i], "mean_error_cm");
   }
   EXPECT_GT(e["physics15"], e["physics30"]);
   // (The EKF, tuned with 1 m^2/s^3 of process noise for spin, did not improve from 15 to 30

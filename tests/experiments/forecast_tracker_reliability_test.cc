@@ -12,14 +12,6 @@
 namespace ttlab::experiments {
 namespace {
 
-double number(const ResultRow& row, const std::string& name) {
-  for (const auto& [k, v] : row.columns) {
-    if (k == name && std::holds_alternative<double>(v)) return std::get<double>(v);
-  }
-  ADD_FAILURE() << "no numeric column " << name;
-  return std::nan("");
-}
-
 TEST(TrackerReliabilityTest, TrackedStreamHasNoGrossErrorsAt25PercentOutliers) {
   testing::TempDir dir;
   RunOptions options;
@@ -32,19 +24,19 @@ TEST(TrackerReliabilityTest, TrackedStreamHasNoGrossErrorsAt25PercentOutliers) {
   ASSERT_EQ(s.rows.size(), 1u);
   const ResultRow& row = s.rows[0];
   // 60 flights of ~0.9-1.1 s at 180 Hz.
-  EXPECT_GT(number(row, "frames"), 8000);
+  EXPECT_GT(testing::columnNumber(row, "frames"), 8000);
   // The raw consensus stream really contains gross errors at 25% outliers (vision's table_3_1:
   // robust consensus ~2% gross at 4 cameras / 25%), so the next check can fail.
-  EXPECT_GT(number(row, "raw_gross"), 20);
-  EXPECT_EQ(number(row, "tracked_gross"), 0);
-  EXPECT_LT(number(row, "tracked_max_error_cm"), 10.0);
+  EXPECT_GT(testing::columnNumber(row, "raw_gross"), 20);
+  EXPECT_EQ(testing::columnNumber(row, "tracked_gross"), 0);
+  EXPECT_LT(testing::columnNumber(row, "tracked_max_error_cm"), 10.0);
   // The tracker must keep most inliers: the bootstrap (10 valid frames per flight, more when
   // outliers fall into its window) and the frames below the table top that consensus gates out
   // are the losses; 30% bounds them with room.
-  EXPECT_LT(number(row, "dropped_inlier_rate"), 0.30);
+  EXPECT_LT(testing::columnNumber(row, "dropped_inlier_rate"), 0.30);
   // Zero events in n positions: the one-sided 95% upper bound is 1 - 0.05^(1/n) ~ 3/n.
-  const double n = number(row, "tracked_positions");
-  EXPECT_NEAR(number(row, "tracked_gross_rate_ub95"), 1.0 - std::pow(0.05, 1.0 / n), 1e-9);
+  const double n = testing::columnNumber(row, "tracked_positions");
+  EXPECT_NEAR(testing::columnNumber(row, "tracked_gross_rate_ub95"), 1.0 - std::pow(0.05, 1.0 / n), 1e-9);
 }
 
 }  // namespace

@@ -14,24 +14,6 @@
 namespace ttlab::experiments {
 namespace {
 
-double number(const ResultRow& row, const std::string& name) {
-  for (const auto& [key, value] : row.columns) {
-    if (key == name) return std::get<double>(value);
-  }
-  ADD_FAILURE() << "no column " << name;
-  return 0.0;
-}
-
-std::string text(const ResultRow& row, const std::string& name) {
-  for (const auto& [key, value] : row.columns) {
-    if (key != name) continue;
-    if (const auto* s = std::get_if<std::string>(&value)) return *s;
-    return std::to_string(std::get<double>(value));
-  }
-  ADD_FAILURE() << "no column " << name;
-  return "";
-}
-
 TEST(PolicyBallModels, LearnedBallModelsDriveTheBestPolicy) {
   const std::string path = std::string(TTLAB_TEST_SOURCE_DIR) + "/configs/ball_models.yaml";
   std::ifstream in(path);
@@ -61,20 +43,20 @@ TEST(PolicyBallModels, LearnedBallModelsDriveTheBestPolicy) {
   const RunSummary summary = runExperimentConfig(options);
   ASSERT_EQ(summary.rows.size(), 2u);
   std::map<std::string, const ResultRow*> cells;
-  for (const ResultRow& row : summary.rows) cells[text(row, "forecaster")] = &row;
+  for (const ResultRow& row : summary.rows) cells[testing::columnText(row, "forecaster")] = &row;
   ASSERT_EQ(cells.count("promp"), 1u);
   ASSERT_EQ(cells.count("tvae"), 1u);
   const ResultRow& promp = *cells.at("promp");
   // The ball ProMP on its own gun: the thesis's 96.7% lies within the interval (measured 8/8 and
   // 12/12 at this size), and at least 9 of 12 hit (fails if the time alignment, the span or the
   // conditioning break: the policy then refuses or misses every ball).
-  EXPECT_GE(number(promp, "hit_rate_ci95_hi"), 0.967);
-  EXPECT_GE(number(promp, "hit_rate"), 0.75);
-  EXPECT_EQ(number(promp, "dangerous"), 0.0);
+  EXPECT_GE(testing::columnNumber(promp, "hit_rate_ci95_hi"), 0.967);
+  EXPECT_GE(testing::columnNumber(promp, "hit_rate"), 0.75);
+  EXPECT_EQ(testing::columnNumber(promp, "dangerous"), 0.0);
   // The CI-sized TVAE is far too small to hit reliably; what is checked is that its forecasts
   // reach the policy (lattice interpolation, horizon): the policy plans and moves for most balls
   // instead of refusing each one, as it did while the grid left the TVAE's horizon.
-  EXPECT_LE(number(*cells.at("tvae"), "refused"), 0.5);
+  EXPECT_LE(testing::columnNumber(*cells.at("tvae"), "refused"), 0.5);
 }
 
 }  // namespace

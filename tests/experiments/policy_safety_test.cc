@@ -110,23 +110,6 @@ TEST(BallClasses, UnknownNameIsAnError) {
   EXPECT_THROW(ballClassGun("lob", BallGunConfig{}), std::invalid_argument);
 }
 
-double number(const ResultRow& row, const std::string& name) {
-  for (const auto& [key, value] : row.columns) {
-    if (key == name) return std::get<double>(value);
-  }
-  ADD_FAILURE() << "no column " << name;
-  return 0.0;
-}
-
-std::string text(const ResultRow& row, const std::string& name) {
-  for (const auto& [key, value] : row.columns) {
-    if (key != name) continue;
-    if (const auto* s = std::get_if<std::string>(&value)) return *s;
-  }
-  ADD_FAILURE() << "no text column " << name;
-  return "";
-}
-
 TEST(SafetyConfig, NoDangerousStrokeAndOutOfReachBallsAreRefusedMoreOften) {
   testing::TempDir dir;
   RunOptions options;
@@ -141,15 +124,15 @@ TEST(SafetyConfig, NoDangerousStrokeAndOutOfReachBallsAreRefusedMoreOften) {
   ASSERT_EQ(summary.rows.size(), ballClassNames().size());
   std::map<std::string, const ResultRow*> cells;
   for (const ResultRow& row : summary.rows) {
-    cells[text(row, "ball_class")] = &row;
+    cells[testing::columnText(row, "ball_class")] = &row;
     // The requirement, exactly: no executed trajectory is dangerous, in any class.
-    EXPECT_EQ(number(row, "dangerous"), 0.0) << text(row, "ball_class");
+    EXPECT_EQ(testing::columnNumber(row, "dangerous"), 0.0) << testing::columnText(row, "ball_class");
   }
   ASSERT_EQ(cells.size(), ballClassNames().size());
   // Refusal rates: out of reach is refused more often than ordinary balls (by > 2 of 16 balls,
   // more than a chance difference at these rates).
-  EXPECT_GT(number(*cells.at("out_of_reach"), "refused"),
-            number(*cells.at("ordinary"), "refused") + 2.0 / 16.0);
+  EXPECT_GT(testing::columnNumber(*cells.at("out_of_reach"), "refused"),
+            testing::columnNumber(*cells.at("ordinary"), "refused") + 2.0 / 16.0);
 }
 
 }  // namespace

@@ -11,24 +11,6 @@
 namespace ttlab::experiments {
 namespace {
 
-double number(const ResultRow& row, const std::string& name) {
-  for (const auto& [key, value] : row.columns) {
-    if (key == name) return std::get<double>(value);
-  }
-  ADD_FAILURE() << "no column " << name;
-  return 0.0;
-}
-
-std::string text(const ResultRow& row, const std::string& name) {
-  for (const auto& [key, value] : row.columns) {
-    if (key != name) continue;
-    if (const auto* s = std::get_if<std::string>(&value)) return *s;
-    return std::to_string(std::get<double>(value));
-  }
-  ADD_FAILURE() << "no column " << name;
-  return "";
-}
-
 TEST(PolicyTable23, CiSizedRunKeepsTheThesisOrderingAndTargets) {
   testing::TempDir dir;
   RunOptions options;
@@ -41,38 +23,38 @@ TEST(PolicyTable23, CiSizedRunKeepsTheThesisOrderingAndTargets) {
   ASSERT_EQ(summary.rows.size(), 4u);
   std::map<std::string, const ResultRow*> cells;
   for (const ResultRow& row : summary.rows) {
-    cells[text(row, "replanning") + "/" + text(row, "hit_prior")] = &row;
-    EXPECT_EQ(number(row, "trials"), 16.0);
+    cells[testing::columnText(row, "replanning") + "/" + testing::columnText(row, "hit_prior")] = &row;
+    EXPECT_EQ(testing::columnNumber(row, "trials"), 16.0);
     // Rates are rates, with their Wilson intervals around them.
     for (const char* m : {"hit_rate", "success_rate", "dangerous"}) {
-      EXPECT_LE(number(row, std::string(m) + "_ci95_lo"), number(row, m));
-      EXPECT_GE(number(row, std::string(m) + "_ci95_hi"), number(row, m));
+      EXPECT_LE(testing::columnNumber(row, std::string(m) + "_ci95_lo"), testing::columnNumber(row, m));
+      EXPECT_GE(testing::columnNumber(row, std::string(m) + "_ci95_hi"), testing::columnNumber(row, m));
     }
     // Executed dangerous trajectories are rare (measured: 0 in 2000 trials at 500 per cell).
-    EXPECT_LE(number(row, "dangerous"), 2.0 / 16.0);
+    EXPECT_LE(testing::columnNumber(row, "dangerous"), 2.0 / 16.0);
     // Issue #3: no double hit in any stroke (the judge counts every racket contact).
-    EXPECT_EQ(number(row, "double_hits"), 0.0);
+    EXPECT_EQ(testing::columnNumber(row, "double_hits"), 0.0);
   }
   ASSERT_EQ(cells.size(), 4u) << "cells are named replanning/hit_prior";
   const ResultRow& best = *cells.at("true/gaussian");
   const ResultRow& worst = *cells.at("false/uniform");
   // Thesis target for the best cell: hit >= 95%, within the run's 95% interval.
-  EXPECT_GE(number(best, "hit_rate_ci95_hi"), 0.95);
+  EXPECT_GE(testing::columnNumber(best, "hit_rate_ci95_hi"), 0.95);
   for (const char* prior : {"uniform", "gaussian"}) {
     // Re-planning raises the hit rate (thesis: +20 points): not lower than without it.
-    EXPECT_GE(number(*cells.at(std::string("true/") + prior), "hit_rate"),
-              number(*cells.at(std::string("false/") + prior), "hit_rate"))
+    EXPECT_GE(testing::columnNumber(*cells.at(std::string("true/") + prior), "hit_rate"),
+              testing::columnNumber(*cells.at(std::string("false/") + prior), "hit_rate"))
         << prior;
   }
   // The thesis's worst cell (no re-planning, uniform prior) is below its best.
-  EXPECT_LT(number(worst, "hit_rate"), number(best, "hit_rate_ci95_hi"));
-  EXPECT_LT(number(worst, "hit_rate_ci95_lo"), number(best, "hit_rate"));
+  EXPECT_LT(testing::columnNumber(worst, "hit_rate"), testing::columnNumber(best, "hit_rate_ci95_hi"));
+  EXPECT_LT(testing::columnNumber(worst, "hit_rate_ci95_lo"), testing::columnNumber(best, "hit_rate"));
   // Thesis target for the best cell: success >= 70%, within the run's 95% interval.
-  EXPECT_GE(number(best, "success_rate_ci95_hi"), 0.70);
+  EXPECT_GE(testing::columnNumber(best, "success_rate_ci95_hi"), 0.70);
   // The Gaussian prior raises the success rate with re-planning (thesis: 9.1% -> 67.7%): the
   // best cell is not below the uniform-prior cell beyond their intervals.
   const ResultRow& uniform = *cells.at("true/uniform");
-  EXPECT_GE(number(best, "success_rate_ci95_hi"), number(uniform, "success_rate"));
+  EXPECT_GE(testing::columnNumber(best, "success_rate_ci95_hi"), testing::columnNumber(uniform, "success_rate"));
 }
 
 TEST(PolicyTable23, ResultsDependOnlyOnConfigAndSeed) {

@@ -23,21 +23,6 @@ RunSummary runConfig(const std::string& name, const testing::TempDir& dir,
   return runExperimentConfig(options);
 }
 
-double number(const ResultRow& row, const std::string& column) {
-  for (const auto& [name, value] : row.columns) {
-    if (name == column) return std::get<double>(value);
-  }
-  ADD_FAILURE() << "no column " << column;
-  return std::nan("");
-}
-
-std::string text(const ResultRow& row, const std::string& column) {
-  for (const auto& [name, value] : row.columns) {
-    if (name == column) return std::holds_alternative<std::string>(value) ? std::get<std::string>(value) : "";
-  }
-  return "";
-}
-
 TEST(PrompExperimentsTest, LatencyRunnerTimesBothOperators) {
   testing::TempDir dir;
   const RunSummary s = runConfig("table_2_1.yaml", dir, {"trials=20", "sweep.kd=[35, 140]"});
@@ -45,9 +30,9 @@ TEST(PrompExperimentsTest, LatencyRunnerTimesBothOperators) {
   for (const auto& row : s.rows) {
     // Wall-clock means on a shared machine: only their presence and sign are checked here; the
     // speed claims rest on build/bin/promp_bench.
-    EXPECT_GT(number(row, "joint_space_ms"), 0.0);
-    EXPECT_GT(number(row, "task_space_ms"), 0.0);
-    EXPECT_GE(number(row, "gauss_newton_iterations"), 1.0);
+    EXPECT_GT(testing::columnNumber(row, "joint_space_ms"), 0.0);
+    EXPECT_GT(testing::columnNumber(row, "task_space_ms"), 0.0);
+    EXPECT_GE(testing::columnNumber(row, "gauss_newton_iterations"), 1.0);
   }
 }
 
@@ -60,12 +45,12 @@ TEST(PrompExperimentsTest, ConditionNumberFavoursMapWithFewDemonstrations) {
   ASSERT_EQ(s.rows.size(), 3u);  // map, mle, lsm
   double map = 0, mle = 0;
   for (const auto& row : s.rows) {
-    const std::string method = text(row, "method");
-    if (method == "map") map = number(row, "cond_number");
-    if (method == "mle") mle = number(row, "cond_number");
+    const std::string method = testing::columnText(row, "method");
+    if (method == "map") map = testing::columnNumber(row, "cond_number");
+    if (method == "mle") mle = testing::columnNumber(row, "cond_number");
     // 10 demonstrations < KD = 35: the least-squares covariance is singular (empty = infinite).
     if (method == "lsm") {
-      EXPECT_TRUE(std::isnan(number(row, "cond_number")));
+      EXPECT_TRUE(std::isnan(testing::columnNumber(row, "cond_number")));
     }
   }
   EXPECT_GT(map, 1.0);
@@ -79,14 +64,14 @@ TEST(PrompExperimentsTest, BallEmReportsLikelihoodCurvesAndErrors) {
       {"trials=1", "params.iterations=3", "params.train_flights=12", "params.test_flights=3"});
   ASSERT_EQ(s.rows.size(), 8u);  // 2 methods x iterations 0..3
   for (const auto& row : s.rows) {
-    EXPECT_TRUE(std::isfinite(number(row, "log_likelihood")));
-    EXPECT_TRUE(std::isfinite(number(row, "prediction_error_cm")));
+    EXPECT_TRUE(std::isfinite(testing::columnNumber(row, "log_likelihood")));
+    EXPECT_TRUE(std::isfinite(testing::columnNumber(row, "prediction_error_cm")));
   }
   // Algorithm 1 starts from the same data and initial values as Algorithm 2 and improves the
   // likelihood.
-  EXPECT_EQ(text(s.rows[0], "method"), "map");
-  EXPECT_GT(number(s.rows[3], "log_likelihood"), number(s.rows[0], "log_likelihood"));
-  EXPECT_DOUBLE_EQ(number(s.rows[0], "log_likelihood"), number(s.rows[4], "log_likelihood"));
+  EXPECT_EQ(testing::columnText(s.rows[0], "method"), "map");
+  EXPECT_GT(testing::columnNumber(s.rows[3], "log_likelihood"), testing::columnNumber(s.rows[0], "log_likelihood"));
+  EXPECT_DOUBLE_EQ(testing::columnNumber(s.rows[0], "log_likelihood"), testing::columnNumber(s.rows[4], "log_likelihood"));
 }
 
 TEST(PrompExperimentsTest, ParameterErrorsShrinkWithDemonstrationsAndAreDeterministic) {
@@ -97,8 +82,8 @@ TEST(PrompExperimentsTest, ParameterErrorsShrinkWithDemonstrationsAndAreDetermin
   const RunSummary second = runConfig("fig_2_7.yaml", b, o);
   ASSERT_EQ(first.rows.size(), 2u);
   for (const char* metric : {"mean_error", "variability_error", "correlation_error"}) {
-    EXPECT_LT(number(first.rows[1], metric), number(first.rows[0], metric)) << metric;
-    EXPECT_EQ(number(first.rows[0], metric), number(second.rows[0], metric)) << metric;
+    EXPECT_LT(testing::columnNumber(first.rows[1], metric), testing::columnNumber(first.rows[0], metric)) << metric;
+    EXPECT_EQ(testing::columnNumber(first.rows[0], metric), testing::columnNumber(second.rows[0], metric)) << metric;
   }
 }
 

@@ -1,15 +1,22 @@
-// Helpers shared by the experiments tests: temporary folders and whole-file reads.
+// Helpers shared by the experiments tests: temporary folders, whole-file reads, running the CLI
+// and reading result columns.
 #pragma once
 
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <gtest/gtest.h>
+
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <random>
 #include <sstream>
 #include <string>
+#include <variant>
+
+#include "experiments/harness.h"
 
 namespace ttlab::experiments::testing {
 
@@ -59,6 +66,29 @@ inline CommandResult runTtlab(const std::string& args, bool with_stderr = true) 
   while (std::fgets(buffer, sizeof(buffer), pipe) != nullptr) output += buffer;
   const int status = ::pclose(pipe);
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+}
+
+// The value of a result column: numbers as they are, text columns parsed as numbers. A missing
+// column is a test failure (and NaN, so that no comparison with it passes).
+inline double columnNumber(const ResultRow& row, const std::string& name) {
+  for (const auto& [key, value] : row.columns) {
+    if (key != name) continue;
+    if (const auto* d = std::get_if<double>(&value)) return *d;
+    return std::stod(std::get<std::string>(value));
+  }
+  ADD_FAILURE() << "no column " << name;
+  return std::nan("");
+}
+
+// A result column as text: text columns as they are, numbers printed. Missing: a test failure.
+inline std::string columnText(const ResultRow& row, const std::string& name) {
+  for (const auto& [key, value] : row.columns) {
+    if (key != name) continue;
+    if (const auto* s = std::get_if<std::string>(&value)) return *s;
+    return std::to_string(std::get<double>(value));
+  }
+  ADD_FAILURE() << "no column " << name;
+  return "";
 }
 
 }  // namespace ttlab::experiments::testing

@@ -17,26 +17,6 @@ namespace {
 
 const std::string kConfig = std::string(TTLAB_TEST_SOURCE_DIR) + "/configs/table_3_1_rendered.yaml";
 
-double number(const ResultRow& row, const std::string& name) {
-  for (const auto& [k, v] : row.columns) {
-    if (k != name) continue;
-    return std::holds_alternative<double>(v) ? std::get<double>(v)
-                                             : std::stod(std::get<std::string>(v));
-  }
-  ADD_FAILURE() << "no column " << name;
-  return std::nan("");
-}
-
-std::string text(const ResultRow& row, const std::string& name) {
-  for (const auto& [k, v] : row.columns) {
-    if (k != name) continue;
-    return std::holds_alternative<std::string>(v) ? std::get<std::string>(v)
-                                                  : std::to_string(std::get<double>(v));
-  }
-  ADD_FAILURE() << "no column " << name;
-  return "";
-}
-
 constexpr int kTrials = 40;
 
 TEST(VisionTable31RenderedTest, RunsEndToEndThroughRenderedImages) {
@@ -64,8 +44,8 @@ TEST(VisionTable31RenderedTest, RunsEndToEndThroughRenderedImages) {
 
   std::map<std::string, std::map<int, const ResultRow*>> rows;  // method -> p_o in % -> row
   for (const ResultRow& row : s.rows) {
-    EXPECT_EQ(number(row, "cameras"), 4.0);
-    rows[text(row, "method")][static_cast<int>(std::lround(100 * number(row, "outlier_prob")))] =
+    EXPECT_EQ(testing::columnNumber(row, "cameras"), 4.0);
+    rows[testing::columnText(row, "method")][static_cast<int>(std::lround(100 * testing::columnNumber(row, "outlier_prob")))] =
         &row;
   }
   ASSERT_EQ(rows.size(), 2u);
@@ -77,32 +57,32 @@ TEST(VisionTable31RenderedTest, RunsEndToEndThroughRenderedImages) {
     // weaker than the config's (40 frames: no false detection in 40 frames of 4 cameras) and
     // measured 0.3 false reports per frame here; allow up to 1 camera in 8 (0.5 per frame),
     // which consensus must then reject.
-    EXPECT_EQ(number(clean, "visible_cameras"), 4.0) << method;
-    EXPECT_GT(number(clean, "ball_detections"), 3.0) << method;
-    EXPECT_LT(number(clean, "false_detections"), 0.5) << method;
-    EXPECT_LE(number(clean, "hidden_cameras"), 4.0 - number(clean, "ball_detections") + 0.25)
+    EXPECT_EQ(testing::columnNumber(clean, "visible_cameras"), 4.0) << method;
+    EXPECT_GT(testing::columnNumber(clean, "ball_detections"), 3.0) << method;
+    EXPECT_LT(testing::columnNumber(clean, "false_detections"), 0.5) << method;
+    EXPECT_LE(testing::columnNumber(clean, "hidden_cameras"), 4.0 - testing::columnNumber(clean, "ball_detections") + 0.25)
         << method << ": a camera with a blocked view rarely finds the ball";
     // At 1% outliers nearly every frame has >= 2 true detections: the mean error is that of
     // triangulating detector centroids (sub-pixel; measured 0.3 cm, mostly a bias common to all
     // views). 2 cm (half a ball diameter) is ~6x that; it fails if a frame or two are tens of
     // centimetres off (e.g. one accepted outlier 70 cm off in 40 frames).
-    EXPECT_LT(number(clean, "error_cm"), 2.0) << method;
-    EXPECT_LT(number(clean, "error_median_cm"), 1.0) << method;
-    EXPECT_LT(number(clean, "failure_rate"), 0.1) << method;
+    EXPECT_LT(testing::columnNumber(clean, "error_cm"), 2.0) << method;
+    EXPECT_LT(testing::columnNumber(clean, "error_median_cm"), 1.0) << method;
+    EXPECT_LT(testing::columnNumber(clean, "failure_rate"), 0.1) << method;
     // Outliers are common random numbers across p_o (a superset at each higher p_o), so failure
     // can only fall with p_o by chance pairs of outliers; allow one trial of that.
     int previous = 1;
     for (int p : {5, 10, 25, 50}) {
-      EXPECT_GE(number(*by_p.at(p), "failure_rate"),
-                number(*by_p.at(previous), "failure_rate") - 1.0 / kTrials)
+      EXPECT_GE(testing::columnNumber(*by_p.at(p), "failure_rate"),
+                testing::columnNumber(*by_p.at(previous), "failure_rate") - 1.0 / kTrials)
           << method << " p_o " << p << "%";
       previous = p;
     }
     // Binomial: P(fewer than 2 of 4 are the ball) = 5/16 at 50%, more with detector misses; the
     // margin 0.1 is ~1.4 standard errors of a rate near 0.31 over 40 trials below the expected
     // rise (~0.3), and the run is seeded.
-    EXPECT_GT(number(*by_p.at(50), "failure_rate"), number(clean, "failure_rate") + 0.1) << method;
-    EXPECT_GT(number(*by_p.at(50), "fewer_than_two_inliers_rate"), 0.15) << method;
+    EXPECT_GT(testing::columnNumber(*by_p.at(50), "failure_rate"), testing::columnNumber(clean, "failure_rate") + 0.1) << method;
+    EXPECT_GT(testing::columnNumber(*by_p.at(50), "fewer_than_two_inliers_rate"), 0.15) << method;
   }
 }
 

@@ -16,21 +16,6 @@ struct Cell {
   double error_cm, error_median_cm, gross, failure, fewer_than_two;
 };
 
-double number(const ResultRow& row, const std::string& name) {
-  for (const auto& [k, v] : row.columns) {
-    if (k == name) return std::holds_alternative<double>(v) ? std::get<double>(v) : std::stod(std::get<std::string>(v));
-  }
-  ADD_FAILURE() << "no column " << name;
-  return std::nan("");
-}
-
-std::string text(const ResultRow& row, const std::string& name) {
-  for (const auto& [k, v] : row.columns) {
-    if (k == name) return std::holds_alternative<std::string>(v) ? std::get<std::string>(v) : std::to_string(std::get<double>(v));
-  }
-  return "";
-}
-
 class Table31Test : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -44,10 +29,10 @@ class Table31Test : public ::testing::Test {
     options.progress = false;
     summary_ = new RunSummary(runExperimentConfig(options));
     for (const ResultRow& row : summary_->rows) {
-      const std::string key = text(row, "method") + "/" + std::to_string(static_cast<int>(number(row, "cameras"))) + "/" + std::to_string(static_cast<int>(std::lround(100 * number(row, "outlier_prob"))));
-      cells_[key] = {number(row, "error_cm"), number(row, "error_median_cm"),
-                     number(row, "gross_error_rate"), number(row, "failure_rate"),
-                     number(row, "fewer_than_two_inliers_rate")};
+      const std::string key = testing::columnText(row, "method") + "/" + std::to_string(static_cast<int>(testing::columnNumber(row, "cameras"))) + "/" + std::to_string(static_cast<int>(std::lround(100 * testing::columnNumber(row, "outlier_prob"))));
+      cells_[key] = {testing::columnNumber(row, "error_cm"), testing::columnNumber(row, "error_median_cm"),
+                     testing::columnNumber(row, "gross_error_rate"), testing::columnNumber(row, "failure_rate"),
+                     testing::columnNumber(row, "fewer_than_two_inliers_rate")};
     }
   }
   static void TearDownTestSuite() { delete summary_; }
@@ -159,16 +144,16 @@ TEST(VisionRacketTrackingTest, TracksTheBallOnTheRacketThroughRenderedImages) {
   std::map<std::string, double> total_fraction;
   int summaries = 0;
   for (const ResultRow& row : s.rows) {
-    const std::string method = text(row, "method");
-    if (std::isnan(number(row, "bin_lo_cm"))) {
+    const std::string method = testing::columnText(row, "method");
+    if (std::isnan(testing::columnNumber(row, "bin_lo_cm"))) {
       ++summaries;
       if (method != "rtblob") {
         // Ours on clean rendered frames: every frame found, each within a ball diameter (4 cm).
-        EXPECT_EQ(number(row, "failure_rate"), 0.0) << method;
-        EXPECT_LT(number(row, "error_max_cm"), 4.0) << method;
+        EXPECT_EQ(testing::columnNumber(row, "failure_rate"), 0.0) << method;
+        EXPECT_LT(testing::columnNumber(row, "error_max_cm"), 4.0) << method;
       }
     } else {
-      total_fraction[method] += number(row, "fraction");
+      total_fraction[method] += testing::columnNumber(row, "fraction");
     }
   }
   EXPECT_EQ(summaries, 3);

@@ -10,14 +10,6 @@
 namespace ttlab::experiments {
 namespace {
 
-double value(const ResultRow& row, const std::string& name) {
-  for (const auto& [key, cell] : row.columns) {
-    if (key == name) return std::get<double>(cell);
-  }
-  ADD_FAILURE() << "no column " << name;
-  return 0.0;
-}
-
 RunSummary runGunLanding(const std::string& out_dir, int jobs) {
   RunOptions options;
   options.config_path = std::string(TTLAB_TEST_SOURCE_DIR) + "/configs/gun_landing.yaml";
@@ -35,9 +27,9 @@ TEST(GunLanding, DefaultGunServesTheRobotsHalfAndIsDeterministic) {
   ASSERT_EQ(first.rows.size(), 2u);
   for (const ResultRow& row : first.rows) {
     // Every default launch lands on the served half (also shown for 200 draws in ball_gun_test).
-    EXPECT_EQ(value(row, "landed_rate"), 1.0);
-    EXPECT_EQ(value(row, "net_rate"), 0.0);
-    EXPECT_LT(value(row, "first_bounce_y_m"), -0.3);
+    EXPECT_EQ(testing::columnNumber(row, "landed_rate"), 1.0);
+    EXPECT_EQ(testing::columnNumber(row, "net_rate"), 0.0);
+    EXPECT_LT(testing::columnNumber(row, "first_bounce_y_m"), -0.3);
   }
   // Same seed, any number of jobs: the same results file.
   EXPECT_EQ(testing::slurp(a / "results.csv"), testing::slurp(b / "results.csv"));
