@@ -96,6 +96,10 @@ nn::TvaeConfig readTvaeConfig(const Params& p) {
   c.decoder_uses_observations = p.boolean("decoder_uses_observations", c.decoder_uses_observations);
   c.linear_skip = p.boolean("linear_skip", c.linear_skip);
   c.prior_path_weight = p.number("prior_path_weight", c.prior_path_weight, 0.0, 1.0);
+  c.output = nn::parseTvaeOutput(
+      p.choice("output", {"absolute", "residual"}, nn::tvaeOutputName(c.output)));
+  c.baseline_fit_steps =
+      static_cast<int>(p.integer("baseline_fit_steps", c.baseline_fit_steps, 2, 100000));
   return c;
 }
 

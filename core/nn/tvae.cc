@@ -1,5 +1,6 @@
 #include "core/nn/tvae.h"
 
+#include <Eigen/Cholesky>
 #include <chrono>
 #include <cmath>
 #include <numbers>
@@ -13,12 +14,126 @@ namespace {
 
 using detail::Normalizer;
 
+// Residual output (tvae.h): baseline features appended to the network input after x and x-hat.
+constexpr int kBaselineFeatures = 7;
+// A fitted point further than this from the baseline is rejected as an outlier (the vision's
+// inliers are ~1 cm off; a constant-velocity line misses a 30-frame parabola by < 2 cm).
+constexpr double kBaselineOutlier_m = 0.10;
+constexpr int kBaselineLinePoints = 5;
+// Bound on the line's change over T steps in normalised units (data standard deviations): a
+// safety net for the network input; real flights change by < 15.
+constexpr double kBaselineMaxChange = 50.0;
+
+int inputSize(const TvaeConfig& c) {
+  return 4 * c.horizon_steps + (c.output == TvaeOutput::kResidual ? kBaselineFeatures : 0);
+}
+
+// The residual output's baseline in normalised units, b_k = c0 + c1 tau + c2 tau^2 with
+// tau = (k - anchor) / T and c2 the data's median acceleration (fixed, not fitted), and the gain
+// g_k of the network's correction: y-hat_k = b_k + g_k r_k.
+struct Baseline {
+  Eigen::Vector3d c0 = Eigen::Vector3d::Zero();
+  Eigen::Vector3d c1 = Eigen::Vector3d::Zero();
+  Eigen::Vector3d c2 = Eigen::Vector3d::Zero();
+  int anchor = 0;
+  bool fitted = false;  // false: no observations, b = 0 and g = 1 (an absolute prediction)
+
+  Eigen::Vector3d at(int k, int T) const {
+    const double tau = static_cast<double>(k - anchor) / T;
+    return c0 + tau * c1 + (tau * tau) * c2;
+  }
+  // Per axis, normalised units per unit of r: r = 1 is a velocity change of 1 m/s at the newest
+  // fitted point, i.e. (t_k - t_anchor) * 1 m/s / scale. The extrapolation is right at its
+  // newest point and drifts from the flight with the time since; scaling the correction the same
+  // way keeps the optimiser's step noise on the output proportional to the horizon, so the next
+  // frames stay as precise as the fit, while a bounce's ~5 m/s change is r ~ 5.
+  Eigen::Vector3d gain(int k, double dt_s, const Normalizer& norm) const {
+    if (!fitted) return Eigen::Vector3d::Ones();
+    const double since_s = std::max(0, k - anchor) * dt_s;
+    return norm.scale_m.cwiseInverse() * since_s;
+  }
+  void writeFeatures(float* xm, int T) const {
+    float* f = xm + 4 * T;
+    for (int d = 0; d < 3; ++d) {
+      f[d] = static_cast<float>(c0[d]);
+      f[3 + d] = static_cast<float>(c1[d]);
+    }
+    f[6] = static_cast<float>(anchor) / static_cast<float>(T);
+  }
+};
+
+struct TimedPoint {
+  int step;
+  Eigen::Vector3d p_m;
+};
+
+// Least-squares line (on top of the fixed quadratic term half_accel_m tau^2, metres) of the newest
+// `fit_steps` points (oldest first), with
+// the worst point dropped while it is more than kBaselineOutlier_m off (at most a third of them).
+// With fewer than kBaselineLinePoints points the slope of a few noisy (or outlying) points would
+// extrapolate wildly: their mean instead. No points: the zero baseline (the data's mean).
+Baseline fitBaseline(std::span<const TimedPoint> all, int fit_steps, int T,
+                     const Eigen::Vector3d& half_accel_m, const Normalizer& norm) {
+  Baseline b;
+  if (all.empty()) return b;
+  b.fitted = true;
+  b.c2 = half_accel_m.cwiseQuotient(norm.scale_m);
+  const std::span<const TimedPoint> pts =
+      all.size() > static_cast<std::size_t>(fit_steps) ? all.last(fit_steps) : all;
+  const int n = static_cast<int>(pts.size());
+  b.anchor = pts.back().step;
+  std::vector<char> used(n, 1);
+  int n_used = n;
+  Eigen::Vector3d c0_m = Eigen::Vector3d::Zero(), c1_m = Eigen::Vector3d::Zero();
+  for (int removed = 0;; ++removed) {
+    const int deg = n_used >= kBaselineLinePoints ? 1 : 0;
+    double s0 = 0, s1 = 0, s2 = 0;
+    Eigen::Vector3d y0 = Eigen::Vector3d::Zero(), y1 = Eigen::Vector3d::Zero();
+    for (int i = 0; i < n; ++i) {
+      if (!used[i]) continue;
+      const double tau = static_cast<double>(pts[i].step - b.anchor) / T;
+      const Eigen::Vector3d p = pts[i].p_m - (tau * tau) * half_accel_m;
+      s0 += 1;
+      s1 += tau;
+      s2 += tau * tau;
+      y0 += p;
+      y1 += tau * p;
+    }
+    const double det = s0 * s2 - s1 * s1;
+    if (deg >= 1 && det > 1e-12 * s0 * s2) {
+      c1_m = (s0 * y1 - s1 * y0) / det;
+      c0_m = (y0 - s1 * c1_m) / s0;
+    } else {
+      c1_m.setZero();
+      c0_m = y0 / s0;
+    }
+    if (n_used <= deg + 2 || 3 * (removed + 1) > n) break;
+    int worst = -1;
+    double worst_m = kBaselineOutlier_m;
+    for (int i = 0; i < n; ++i) {
+      if (!used[i]) continue;
+      const double tau = static_cast<double>(pts[i].step - b.anchor) / T;
+      const double r = (pts[i].p_m - c0_m - tau * c1_m - (tau * tau) * half_accel_m).norm();
+      if (r > worst_m) {
+        worst_m = r;
+        worst = i;
+      }
+    }
+    if (worst < 0) break;
+    used[worst] = 0;
+    --n_used;
+  }
+  b.c0 = norm.toNet(c0_m);
+  b.c1 = c1_m.cwiseQuotient(norm.scale_m).cwiseMax(-kBaselineMaxChange).cwiseMin(kBaselineMaxChange);
+  return b;
+}
+
 // Encoder g_phi and decoder f_theta, dense with ReLU (thesis 4.3.5). The decoder's first layer is
 // split into a z part and an (x, x-hat) part: the same affine map as one layer on the
 // concatenation, but at prediction the observation part is computed once for all samples.
 struct TvaeNet : torch::nn::Module {
   TvaeNet(const TvaeConfig& c) : T(c.horizon_steps), K(c.latent_dim), conditioned(c.decoder_uses_observations) {
-    const int in = 4 * T;  // x (3 T) then x-hat (T)
+    const int in = inputSize(c);  // x (3 T), x-hat (T), then the residual output's baseline features
     const int H = c.hidden_units;
     enc.push_back(register_module("enc0", torch::nn::Linear(in, H)));
     for (int i = 1; i < c.hidden_layers; ++i) {
@@ -36,6 +151,12 @@ struct TvaeNet : torch::nn::Module {
     if (conditioned && c.linear_skip) {
       dec_skip = register_module("dec_skip", torch::nn::Linear(torch::nn::LinearOptions(in, 3 * T).bias(false)));
     }
+    if (c.output == TvaeOutput::kResidual) {
+      // Start at the baseline: the network then learns the correction only.
+      torch::NoGradGuard no_grad;
+      dec_out->weight.zero_();
+      dec_out->bias.zero_();
+    }
     // Initial observation noise: 5% of the data's spread per axis.
     log_sigma_y = register_parameter("log_sigma_y", torch::full({3}, std::log(0.05f)));
   }
@@ -49,7 +170,8 @@ struct TvaeNet : torch::nn::Module {
     return {out.slice(1, 0, K), torch::clamp(out.slice(1, K, 2 * K), -12.0, 5.0)};
   }
 
-  // z [B, K], xm [B or 1, 4T] -> y-hat [B, T, 3] (normalised).
+  // z [B, K], xm [B or 1, inputSize] -> y-hat [B, T, 3] (normalised; for the residual output the
+  // correction to the baseline).
   torch::Tensor decode(const torch::Tensor& z, const torch::Tensor& xm) {
     torch::Tensor h = dec_z->forward(z);
     if (conditioned) h = h + dec_x->forward(xm);
@@ -69,8 +191,10 @@ struct TvaeNet : torch::nn::Module {
 
 // One mini-batch of training examples (normalised units).
 struct Batch {
-  torch::Tensor xm_full;      // [B, 4T]: the whole window (encoder of q(z | y_1:T))
-  torch::Tensor xm_part;      // [B, 4T]: the observed part, augmented (q(z | y_1:t-1) and decoder)
+  torch::Tensor xm_full;      // [B, inputSize]: the whole window (encoder of q(z | y_1:T))
+  torch::Tensor xm_part;      // [B, inputSize]: the observed part, augmented (q(z | y_1:t-1), decoder)
+  torch::Tensor baseline;     // [B, T, 3]: residual output's baseline from xm_part (else undefined)
+  torch::Tensor gain;         // [B, T, 3]: residual output's correction gain (else undefined)
   torch::Tensor y;            // [B, T, 3]
   torch::Tensor target_mask;  // [B, T, 1]: 1 on valid future steps t..T_n
   torch::Tensor eps;          // [B, K] reparameterisation noise
@@ -87,22 +211,36 @@ struct Augmentation {
 struct TvaeForecaster::Impl {
   TvaeConfig config;
   Normalizer norm;
+  // Residual output: the training data's median acceleration (m/s^2) and the baseline's
+  // quadratic coefficient it gives, 0.5 a (T dt)^2 (metres per tau^2).
+  Eigen::Vector3d baseline_accel_mps2 = Eigen::Vector3d::Zero();
+  Eigen::Vector3d halfAccel_m() const {
+    const double span_s = config.horizon_steps * config.dt_s;
+    return 0.5 * span_s * span_s * baseline_accel_mps2;
+  }
   std::shared_ptr<TvaeNet> net;
 
   Batch makeBatch(std::span<const SampledTrajectory> data, std::span<const int> indices,
                   const Augmentation& aug, std::mt19937_64& rng) const {
     const int T = config.horizon_steps, K = config.latent_dim;
     const int B = static_cast<int>(indices.size());
+    const int in = inputSize(config);
+    const bool residual = config.output == TvaeOutput::kResidual;
     Batch b;
-    b.xm_full = torch::zeros({B, 4 * T});
-    b.xm_part = torch::zeros({B, 4 * T});
+    b.xm_full = torch::zeros({B, in});
+    b.xm_part = torch::zeros({B, in});
     b.y = torch::zeros({B, T, 3});
+    if (residual) {
+      b.baseline = torch::zeros({B, T, 3});
+      b.gain = torch::zeros({B, T, 3});
+    }
     b.target_mask = torch::zeros({B, T, 1});
     float* full = b.xm_full.data_ptr<float>();
     float* part = b.xm_part.data_ptr<float>();
     float* y = b.y.data_ptr<float>();
     float* tm = b.target_mask.data_ptr<float>();
     std::uniform_real_distribution<double> unit(0.0, 1.0);
+    std::vector<TimedPoint> pts_full, pts_part;
     for (int i = 0; i < B; ++i) {
       const SampledTrajectory& traj = data[indices[i]];
       const int L = traj.size();
@@ -111,14 +249,17 @@ struct TvaeForecaster::Impl {
       const int len = std::min(L, T);
       // Random cut point: observed steps 0..cut-1, predicted cut..len-1 (cut may be 0).
       const int cut = std::uniform_int_distribution<int>(0, len - 1)(rng);
-      float* fi = full + i * 4 * T;
-      float* pi = part + i * 4 * T;
+      float* fi = full + i * in;
+      float* pi = part + i * in;
+      pts_full.clear();
+      pts_part.clear();
       for (int k = 0; k < len; ++k) {
         const Eigen::Vector3d& p = traj.p_WBall_m[start + k];
         if (!p.allFinite()) continue;
         const Eigen::Vector3d u = norm.toNet(p);
         for (int d = 0; d < 3; ++d) fi[3 * k + d] = static_cast<float>(u[d]);
         fi[3 * T + k] = 1.0f;
+        if (residual) pts_full.push_back({k, p});
         if (k >= cut) {
           for (int d = 0; d < 3; ++d) y[(i * T + k) * 3 + d] = static_cast<float>(u[d]);
           tm[i * T + k] = 1.0f;
@@ -133,6 +274,24 @@ struct TvaeForecaster::Impl {
           }
           for (int d = 0; d < 3; ++d) pi[3 * k + d] = static_cast<float>(x[d]);
           pi[3 * T + k] = 1.0f;
+          if (residual) pts_part.push_back({k, norm.toMetres(x)});
+        }
+      }
+      if (residual) {
+        fitBaseline(pts_full, config.baseline_fit_steps, T, halfAccel_m(), norm)
+            .writeFeatures(fi, T);
+        const Baseline base =
+            fitBaseline(pts_part, config.baseline_fit_steps, T, halfAccel_m(), norm);
+        base.writeFeatures(pi, T);
+        float* bi = b.baseline.data_ptr<float>() + i * T * 3;
+        float* gi = b.gain.data_ptr<float>() + i * T * 3;
+        for (int k = 0; k < T; ++k) {
+          const Eigen::Vector3d u = base.at(k, T);
+          const Eigen::Vector3d g = base.gain(k, config.dt_s, norm);
+          for (int d = 0; d < 3; ++d) {
+            bi[3 * k + d] = static_cast<float>(u[d]);
+            gi[3 * k + d] = static_cast<float>(g[d]);
+          }
         }
       }
     }
@@ -153,7 +312,11 @@ struct TvaeForecaster::Impl {
                         0.5)
                            .sum(1);
     torch::Tensor z = mu_q + torch::exp(log_sigma_q) * b.eps;
-    torch::Tensor y_hat = net->decode(z, b.xm_part);
+    auto decode = [&](const torch::Tensor& z) {
+      torch::Tensor out = net->decode(z, b.xm_part);
+      return b.baseline.defined() ? b.baseline + b.gain * out : out;
+    };
+    torch::Tensor y_hat = decode(z);
     const torch::Tensor& ls = net->log_sigma_y;  // [3], broadcast over [B, T, 3]
     auto nll = [&](const torch::Tensor& y_hat) {
       torch::Tensor terms = 0.5 * ((b.y - y_hat).pow(2) * torch::exp(-2 * ls) + 2 * ls +
@@ -163,18 +326,29 @@ struct TvaeForecaster::Impl {
     torch::Tensor elbo_loss = kl + nll(y_hat);
     if (prior_weight <= 0.0) return elbo_loss;
     torch::Tensor z_prior = mu_p + torch::exp(log_sigma_p) * b.eps_prior;
-    return (1.0 - prior_weight) * elbo_loss + prior_weight * nll(net->decode(z_prior, b.xm_part));
+    return (1.0 - prior_weight) * elbo_loss + prior_weight * nll(decode(z_prior));
   }
 
-  void fillInput(std::span<const BallObservation> obs, float* xm, double origin_s) const {
+  // Writes the network input for `obs`; returns the residual output's baseline (zero otherwise).
+  Baseline fillInput(std::span<const BallObservation> obs, float* xm, double origin_s) const {
     const int T = config.horizon_steps;
+    const bool residual = config.output == TvaeOutput::kResidual;
+    std::vector<TimedPoint> pts;
     for (const auto& o : obs) {
       if (!o.valid()) continue;
       const int k = stepOf(o.t_s, origin_s, "observation");
       const Eigen::Vector3d u = norm.toNet(o.p_WBall_m);
       for (int d = 0; d < 3; ++d) xm[3 * k + d] = static_cast<float>(u[d]);
       xm[3 * T + k] = 1.0f;
+      if (residual) pts.push_back({k, o.p_WBall_m});
     }
+    if (!residual) return Baseline{};
+    // Observations need not be time-ordered; the fit takes the newest ones.
+    std::stable_sort(pts.begin(), pts.end(),
+                     [](const TimedPoint& a, const TimedPoint& b) { return a.step < b.step; });
+    const Baseline base = fitBaseline(pts, config.baseline_fit_steps, T, halfAccel_m(), norm);
+    base.writeFeatures(xm, T);
+    return base;
   }
 
   int stepOf(double t_s, double origin_s, const char* what) const {
@@ -198,8 +372,47 @@ void checkConfig(const TvaeConfig& c) {
   TTLAB_CHECK(c.hidden_units >= 1, where, "hidden_units = ", c.hidden_units, ", expected >= 1");
   TTLAB_CHECK(c.hidden_layers >= 1, where, "hidden_layers = ", c.hidden_layers, ", expected >= 1");
   TTLAB_CHECK(c.latent_dim >= 1, where, "latent_dim = ", c.latent_dim, ", expected >= 1");
+  TTLAB_CHECK(c.baseline_fit_steps >= 2, where, "baseline_fit_steps = ", c.baseline_fit_steps,
+              ", expected >= 2");
   TTLAB_CHECK(c.prior_path_weight >= 0.0 && c.prior_path_weight <= 1.0, where,
               "prior_path_weight = ", c.prior_path_weight, ", expected in [0, 1]");
+}
+
+// Median over the training flights of the acceleration of least-squares parabolas fitted to
+// consecutive 30-step blocks (>= 20 valid points, every residual < kBaselineOutlier_m, so
+// bounces and outliers are left out); zero if no block qualifies. Gravity plus typical drag.
+Eigen::Vector3d medianAcceleration(std::span<const SampledTrajectory> data) {
+  constexpr int kBlock = 30;
+  std::vector<double> ax, ay, az;
+  for (const auto& traj : data) {
+    for (int s = 0; s + kBlock <= traj.size(); s += kBlock) {
+      std::vector<double> t;
+      std::vector<Eigen::Vector3d> p;
+      for (int k = s; k < s + kBlock; ++k) {
+        if (!traj.p_WBall_m[k].allFinite()) continue;
+        t.push_back((k - s - 0.5 * (kBlock - 1)) * traj.dt_s);
+        p.push_back(traj.p_WBall_m[k]);
+      }
+      const int n = static_cast<int>(t.size());
+      if (n < 20) continue;
+      Eigen::MatrixXd A(n, 3), Y(n, 3);
+      for (int i = 0; i < n; ++i) {
+        A.row(i) << 1.0, t[i], t[i] * t[i];
+        Y.row(i) = p[i].transpose();
+      }
+      const Eigen::Matrix3d C = (A.transpose() * A).ldlt().solve(A.transpose() * Y);
+      if ((Y - A * C).rowwise().norm().maxCoeff() > kBaselineOutlier_m) continue;
+      ax.push_back(2 * C(2, 0));
+      ay.push_back(2 * C(2, 1));
+      az.push_back(2 * C(2, 2));
+    }
+  }
+  if (ax.empty()) return Eigen::Vector3d::Zero();
+  auto median = [](std::vector<double>& v) {
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+  };
+  return {median(ax), median(ay), median(az)};
 }
 
 std::vector<int> iota(int n) {
@@ -209,6 +422,16 @@ std::vector<int> iota(int n) {
 }
 
 }  // namespace
+
+TvaeOutput parseTvaeOutput(const std::string& text) {
+  if (text == "absolute") return TvaeOutput::kAbsolute;
+  if (text == "residual") return TvaeOutput::kResidual;
+  throw std::invalid_argument("TVAE output \"" + text + "\", expected absolute or residual");
+}
+
+const char* tvaeOutputName(TvaeOutput output) {
+  return output == TvaeOutput::kResidual ? "residual" : "absolute";
+}
 
 TvaeForecaster TvaeForecaster::train(std::span<const SampledTrajectory> trajectories,
                                      const TvaeConfig& config, const NnTrainOptions& options,
@@ -244,6 +467,7 @@ TvaeForecaster TvaeForecaster::train(std::span<const SampledTrajectory> trajecto
   auto impl = std::make_shared<Impl>();
   impl->config = config;
   impl->norm = Normalizer::fit(train_set);
+  if (config.output == TvaeOutput::kResidual) impl->baseline_accel_mps2 = medianAcceleration(train_set);
   torch::manual_seed(options.seed);
   impl->net = std::make_shared<TvaeNet>(config);
 
@@ -339,8 +563,9 @@ BallForecast TvaeForecaster::forecast(std::span<const BallObservation> observati
   for (int j = 0; j < grid.num_steps; ++j) steps[j] = impl_->stepOf(grid.time(j), origin, "grid");
 
   c10::InferenceMode inference;
-  torch::Tensor xm = torch::zeros({1, 4 * T});
-  impl_->fillInput(observations, xm.data_ptr<float>(), origin);
+  torch::Tensor xm = torch::zeros({1, inputSize(impl_->config)});
+  const Baseline base = impl_->fillInput(observations, xm.data_ptr<float>(), origin);
+  const bool residual = impl_->config.output == TvaeOutput::kResidual;
   auto [mu, log_sigma] = impl_->net->encode(xm);
   torch::Tensor z = mu + torch::exp(log_sigma) * detail::normalTensor({num_samples, K}, rng);
   torch::Tensor y_hat = impl_->net->decode(z, xm).contiguous();
@@ -350,15 +575,28 @@ BallForecast TvaeForecaster::forecast(std::span<const BallObservation> observati
   out.t_s.resize(grid.num_steps);
   for (int j = 0; j < grid.num_steps; ++j) out.t_s[j] = grid.time(j);
   out.samples_WBall_m.assign(num_samples, std::vector<Eigen::Vector3d>(grid.num_steps));
+  std::vector<Eigen::Vector3d> base_u(grid.num_steps, Eigen::Vector3d::Zero());
+  std::vector<Eigen::Vector3d> gain(grid.num_steps, Eigen::Vector3d::Ones());
+  if (residual) {
+    for (int j = 0; j < grid.num_steps; ++j) {
+      base_u[j] = base.at(steps[j], T);
+      gain[j] = base.gain(steps[j], impl_->config.dt_s, impl_->norm);
+    }
+  }
   for (int s = 0; s < num_samples; ++s) {
     for (int j = 0; j < grid.num_steps; ++j) {
       const float* u = y + (static_cast<std::int64_t>(s) * T + steps[j]) * 3;
-      out.samples_WBall_m[s][j] = impl_->norm.toMetres(Eigen::Vector3d(u[0], u[1], u[2]));
+      out.samples_WBall_m[s][j] =
+          impl_->norm.toMetres(gain[j].cwiseProduct(Eigen::Vector3d(u[0], u[1], u[2])) + base_u[j]);
     }
   }
   const Eigen::Vector3d sigma_y = observationStd_m();
   setMomentsFromSamples(&out, sigma_y.cwiseAbs2().asDiagonal().toDenseMatrix());
   return out;
+}
+
+Eigen::Vector3d TvaeForecaster::baselineAcceleration_mps2() const {
+  return impl_->baseline_accel_mps2;
 }
 
 Eigen::Vector3d TvaeForecaster::observationStd_m() const {
@@ -398,8 +636,17 @@ void TvaeForecaster::save(const std::string& path) const {
       {"latent_dim", std::to_string(c.latent_dim)},
       {"decoder_uses_observations", c.decoder_uses_observations ? "1" : "0"},
       {"linear_skip", c.linear_skip ? "1" : "0"},
+      {"output", tvaeOutputName(c.output)},
+      {"baseline_fit_steps", std::to_string(c.baseline_fit_steps)},
   };
   impl_->norm.write(&fields);
+  if (c.output == TvaeOutput::kResidual) {
+    std::ostringstream a;
+    a.precision(17);
+    const Eigen::Vector3d& v = impl_->baseline_accel_mps2;
+    a << v.x() << "," << v.y() << "," << v.z();
+    fields.emplace_back("baseline_accel_mps2", a.str());
+  }
   detail::writeModelFile(path, "tvae", fields, *impl_->net);
 }
 
@@ -414,12 +661,30 @@ TvaeForecaster TvaeForecaster::load(const std::string& path) {
   c.latent_dim = file.integer("latent_dim");
   c.decoder_uses_observations = file.integer("decoder_uses_observations") != 0;
   c.linear_skip = file.integer("linear_skip") != 0;
+  // Files written before the residual output existed have no "output" field: absolute.
+  if (file.fields.count("output") != 0) {
+    try {
+      c.output = parseTvaeOutput(file.field("output"));
+    } catch (const std::invalid_argument& e) {
+      file.fail(e.what());
+    }
+    c.baseline_fit_steps = file.integer("baseline_fit_steps");
+  }
   try {
     checkConfig(c);
   } catch (const std::invalid_argument& e) {
     file.fail(std::string("invalid config in header: ") + e.what());
   }
   impl->norm = Normalizer::read(file);
+  if (c.output == TvaeOutput::kResidual) {
+    std::istringstream in(file.field("baseline_accel_mps2"));
+    Eigen::Vector3d& v = impl->baseline_accel_mps2;
+    char c1 = 0, c2 = 0;
+    in >> v.x() >> c1 >> v.y() >> c2 >> v.z();
+    if (!in || c1 != ',' || c2 != ',' || !v.allFinite()) {
+      file.fail("header field 'baseline_accel_mps2' is not three comma-separated numbers");
+    }
+  }
   impl->net = std::make_shared<TvaeNet>(c);
   detail::loadParameters(file, impl->net.get());
   impl->net->eval();

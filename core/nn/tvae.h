@@ -14,6 +14,21 @@
 // trajectories are cut to a random window of T steps each time they are drawn; the observed part
 // is augmented with missing observations and outliers.
 //
+// Output parameterisation (`output`): `absolute` (the thesis) decodes normalised absolute positions
+// y-hat_k. `residual` (not in the thesis; README: TVAE accuracy) decodes y-hat_k = b_k + g_k r_k:
+// a learned correction r_k on a baseline b_k, the constant-acceleration extrapolation
+//   b(t) = p_0 + v (t - t_n) + a/2 (t - t_n)^2
+// with a fixed (the median acceleration of 30-frame parabolas fitted to the training flights,
+// i.e. gravity plus typical drag, stored in the model file) and p_0, v least-squares fitted to
+// the newest `baseline_fit_steps` valid observations given (t_n the newest one's time; points
+// more than 10 cm off are rejected as outliers; fewer than 5 points: their mean, v = 0). Plain
+// least squares, no flight model. The gain g_k = (t_k - t_n) * 1 m/s (r = a velocity change in m/s) makes the
+// correction vanish where the fit is exact, so the optimiser's step noise does not blur the next
+// frames. The fit's
+// p_0, v and t_n are appended to the network input. Training draws the baseline from the
+// (augmented) observed part, as prediction does, so the network learns only what the
+// extrapolation misses: drag differences and the bounce.
+//
 // Prediction (4.3.3): one encoder pass on the observations, `num_samples` latent draws decoded in
 // one batch, and the empirical mean and covariance of the decoded trajectories plus Sigma_y.
 // Time: the first observation given (valid or not) is grid step 0; observation and grid times
@@ -30,6 +45,12 @@
 
 namespace ttlab::nn {
 
+enum class TvaeOutput { kAbsolute, kResidual };
+
+// "absolute" / "residual" <-> TvaeOutput (std::invalid_argument naming the text otherwise).
+TvaeOutput parseTvaeOutput(const std::string& text);
+const char* tvaeOutputName(TvaeOutput output);
+
 struct TvaeConfig {
   int horizon_steps = 200;       // T
   double dt_s = 1.0 / 180.0;     // grid step
@@ -41,6 +62,8 @@ struct TvaeConfig {
   // only). Not in the thesis; meant to carry the near-linear extrapolation of a flight, but it
   // did not train faster here (2000 flights, 60 epochs: 9.6 vs 8.7 cm), so it is off by default.
   bool linear_skip = false;
+  TvaeOutput output = TvaeOutput::kAbsolute;  // see the top comment
+  int baseline_fit_steps = 30;                // residual output only: newest valid observations fitted
   // Training only (not stored in model files). Weight w of the "prior path" beside the ELBO:
   // the loss is (1 - w) * (-ELBO) + w * (-E_{q(z | y_1:t-1)} log p(y_t:T | y_1:t-1, z)), i.e. the
   // decoder is also trained on latents drawn as at prediction time (the hybrid CVAE objective of
@@ -69,6 +92,8 @@ class TvaeForecaster final : public BallForecaster {
   // Mean negative lower bound (eq. 4.3, nats per trajectory) over `trajectories` with cut points,
   // windows and noise drawn from `seed` and no augmentation.
   double negativeElbo(std::span<const SampledTrajectory> trajectories, std::uint64_t seed) const;
+  // The residual output's baseline acceleration a (m/s^2, world frame); zero for `absolute`.
+  Eigen::Vector3d baselineAcceleration_mps2() const;
   // sqrt(diag Sigma_y) in metres.
   Eigen::Vector3d observationStd_m() const;
 

@@ -2,6 +2,8 @@
 //   BM_TvaePredict/30   30 samples + mean/cov of the future from 30 observations (thesis-size
 //                       TVAE: T = 200 steps, 256 hidden units, 32 latent dimensions; untrained
 //                       weights cost the same as trained ones)
+//   BM_TvaePredictResidual/30  the same with the residual output (core/nn/tvae.h: constant-
+//                       velocity fit of the newest 30 observations + 7 more inputs)
 //   BM_PhysicsPredict   physics fit of 30 observations + mean/cov over 170 future steps
 //   BM_EkfUpdate        one EKF predict + gated update at 180 Hz
 #include <benchmark/benchmark.h>
@@ -34,10 +36,11 @@ SampledTrajectory flight(std::uint64_t seed, double noise_m) {
   return t;
 }
 
-void BM_TvaePredict(benchmark::State& state) {
+void tvaePredict(benchmark::State& state, nn::TvaeOutput output) {
   nn::setTorchThreads(1);
   std::vector<SampledTrajectory> data = {flight(1, 0.01), flight(2, 0.01), flight(3, 0.01)};
   nn::TvaeConfig c;  // defaults: T = 200, 256 hidden, K = 32
+  c.output = output;
   nn::NnTrainOptions o;
   o.max_epochs = 1;
   o.validation_fraction = 0.34;
@@ -51,7 +54,12 @@ void BM_TvaePredict(benchmark::State& state) {
     benchmark::DoNotOptimize(f.cov_WBall_m2.back());
   }
 }
+void BM_TvaePredict(benchmark::State& state) { tvaePredict(state, nn::TvaeOutput::kAbsolute); }
 BENCHMARK(BM_TvaePredict)->Arg(30)->Unit(benchmark::kMicrosecond);
+void BM_TvaePredictResidual(benchmark::State& state) {
+  tvaePredict(state, nn::TvaeOutput::kResidual);
+}
+BENCHMARK(BM_TvaePredictResidual)->Arg(30)->Unit(benchmark::kMicrosecond);
 
 void BM_PhysicsPredict(benchmark::State& state) {
   const SampledTrajectory t = flight(5, 0.01);

@@ -267,6 +267,88 @@ TEST(TvaeTest, PriorPathWeightTrainsOnPredictionTimeLatents) {
   EXPECT_LT(meanError(m, data, 100, 120, 30), holdError(data, 100, 120, 30));
 }
 
+// A residual model whose weights have (practically) not moved from their initialisation, where
+// the correction layer is zero: its forecasts are the baseline itself.
+TvaeForecaster untrainedResidualModel() {
+  auto data = testing::makeFlights(40, 40, 0.01, 13);
+  TvaeConfig c = smallConfig();
+  c.horizon_steps = 40;
+  c.output = TvaeOutput::kResidual;
+  c.baseline_fit_steps = 30;
+  NnTrainOptions o = quickOptions(3);
+  o.max_epochs = 1;
+  o.learning_rate = 1e-12;
+  return TvaeForecaster::train(data.noisy, c, o);
+}
+
+TEST(TvaeTest, ResidualOutputStartsAtItsBaseline) {
+  const TvaeForecaster m = untrainedResidualModel();
+  // The training flights' median acceleration: gravity plus the drag of a 4-5.5 m/s ball
+  // (~0.1 g here); 1.5 m/s^2 of margin on z for drag and the fits' noise.
+  const Eigen::Vector3d a = m.baselineAcceleration_mps2();
+  EXPECT_NEAR(a.z(), -9.81, 1.5);
+  // 20 frames of an exact constant-acceleration flight with that acceleration, one frame missing
+  // and one a gross outlier 1 m off.
+  const Eigen::Vector3d p0(0.1, 1.2, 1.0), v_mps(0.3, -4.5, 0.8);
+  auto at = [&](double t) -> Eigen::Vector3d { return p0 + v_mps * t + 0.5 * a * t * t; };
+  std::vector<BallObservation> obs;
+  for (int k = 0; k < 20; ++k) obs.push_back({k * kDt, at(k * kDt)});
+  obs[7].p_WBall_m.setConstant(NAN);
+  obs[12].p_WBall_m.z() += 1.0;
+  auto rng = makeRng(2, {});
+  const BallForecast fc = m.forecast(obs, {20 * kDt, kDt, 15}, 30, rng);
+  for (int k = 0; k < 15; ++k) {
+    // The fit is exact once the outlier is rejected (kept, it would move the line by ~5 cm);
+    // 0.1 mm allows for float32 network units and the 1e-12 learning-rate step.
+    EXPECT_LT((fc.mean_WBall_m[k] - at((20 + k) * kDt)).norm(), 1e-4) << "step " << k;
+  }
+  // Fewer than 5 observations: no velocity, p_0 = the mean of p_i - a/2 (t_i - t_n)^2.
+  const std::vector<BallObservation> few(obs.begin(), obs.begin() + 3);
+  Eigen::Vector3d p_0 = Eigen::Vector3d::Zero();
+  for (int k = 0; k < 3; ++k) p_0 += (at(k * kDt) - 0.5 * a * std::pow((k - 2) * kDt, 2)) / 3;
+  const BallForecast fc3 = m.forecast(few, {3 * kDt, kDt, 2}, 30, rng);
+  EXPECT_LT((fc3.mean_WBall_m[0] - p_0 - 0.5 * a * (kDt * kDt)).norm(), 1e-4);
+}
+
+TEST(TvaeTest, ModelFilesRecordTheOutputParameterisation) {
+  const TvaeForecaster residual = untrainedResidualModel();
+  const std::string path = tempPath("tvae_residual.model");
+  residual.save(path);
+  const std::string text = readAll(path);
+  EXPECT_THAT(text, HasSubstr("\noutput residual\n"));
+  EXPECT_THAT(text, HasSubstr("\nbaseline_fit_steps 30\n"));
+  EXPECT_THAT(text, HasSubstr("\nbaseline_accel_mps2 "));
+  const TvaeForecaster loaded = TvaeForecaster::load(path);
+  EXPECT_EQ(loaded.config().output, TvaeOutput::kResidual);
+  EXPECT_EQ(loaded.config().baseline_fit_steps, 30);
+  EXPECT_EQ(loaded.baselineAcceleration_mps2(), residual.baselineAcceleration_mps2());
+  std::string bogus = text;
+  bogus.replace(bogus.find("output residual"), 15, "output resid");
+  writeAll(path, bogus);
+  try {
+    TvaeForecaster::load(path);
+    ADD_FAILURE() << "expected a throw for an unknown output";
+  } catch (const std::runtime_error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("TVAE output \"resid\", expected absolute or residual"));
+  }
+  // A file from before the option (no output fields) is an absolute-output model.
+  trained().model.save(path);
+  std::string old = readAll(path);
+  for (const char* key : {"output ", "baseline_fit_steps "}) {
+    const std::size_t at = old.find(std::string("\n") + key);
+    ASSERT_NE(at, std::string::npos) << key;
+    old.erase(at + 1, old.find('\n', at + 1) - at);
+  }
+  writeAll(path, old);
+  const TvaeForecaster old_model = TvaeForecaster::load(path);
+  EXPECT_EQ(old_model.config().output, TvaeOutput::kAbsolute);
+  const auto obs = trained().data.noisy[240].observations(30);
+  auto rng_a = makeRng(5, {}), rng_b = makeRng(5, {});
+  EXPECT_EQ(trained().model.forecast(obs, {obs.back().t_s + kDt, kDt, 10}, 30, rng_a).mean_WBall_m,
+            old_model.forecast(obs, {obs.back().t_s + kDt, kDt, 10}, 30, rng_b).mean_WBall_m);
+  std::remove(path.c_str());
+}
+
 TEST(TvaeTest, RejectsGridsItCannotRepresent) {
   const Trained& t = trained();
   auto rng = makeRng(8, {});
