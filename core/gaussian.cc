@@ -64,19 +64,43 @@ void LinearGaussianEvidence::reset(int n) {
   num_obs = 0;
 }
 
-LatentPosterior latentPosterior(const Eigen::Ref<const Eigen::VectorXd>& mu,
-                                const Eigen::Ref<const Eigen::MatrixXd>& prior_sqrt,
-                                const LinearGaussianEvidence& evidence) {
-  const Eigen::Index n = mu.size();
+namespace {
+
+void checkLatentSizes(const char* where, Eigen::Index n, const Eigen::Ref<const Eigen::MatrixXd>& prior_sqrt,
+                      const LinearGaussianEvidence& evidence) {
   TTLAB_CHECK(prior_sqrt.rows() == n && prior_sqrt.cols() == n &&
                   evidence.information.rows() == n && evidence.b.size() == n,
-              "latentPosterior", "sizes disagree with mu (", n, ")");
+              where, "sizes disagree with mu (", n, ")");
+}
+
+// The Cholesky factor of I + F^T A F.
+Eigen::LLT<Eigen::MatrixXd> whitenedInformation(const char* where,
+                                                const Eigen::Ref<const Eigen::MatrixXd>& prior_sqrt,
+                                                const LinearGaussianEvidence& evidence) {
   Eigen::MatrixXd m = prior_sqrt.transpose() * evidence.information.selfadjointView<Eigen::Lower>() *
                       prior_sqrt;
   m.diagonal().array() += 1.0;
   Eigen::LLT<Eigen::MatrixXd> llt(m);
-  TTLAB_CHECK(llt.info() == Eigen::Success, "latentPosterior",
+  TTLAB_CHECK(llt.info() == Eigen::Success, where,
               "I + F^T A F is not positive definite (non-finite data?)");
+  return llt;
+}
+
+double logMarginal(const LinearGaussianEvidence& evidence, const Eigen::LLT<Eigen::MatrixXd>& llt,
+                   double b_post_cov_b) {
+  const double log_det_m = 2.0 * llt.matrixLLT().diagonal().array().log().sum();
+  return -0.5 * (static_cast<double>(evidence.num_obs) * kLog2Pi + evidence.log_det_r + log_det_m +
+                 evidence.quad - b_post_cov_b);
+}
+
+}  // namespace
+
+LatentPosterior latentPosterior(const Eigen::Ref<const Eigen::VectorXd>& mu,
+                                const Eigen::Ref<const Eigen::MatrixXd>& prior_sqrt,
+                                const LinearGaussianEvidence& evidence) {
+  const Eigen::Index n = mu.size();
+  checkLatentSizes("latentPosterior", n, prior_sqrt, evidence);
+  const Eigen::LLT<Eigen::MatrixXd> llt = whitenedInformation("latentPosterior", prior_sqrt, evidence);
   // post_cov = F M^-1 F^T = G G^T with G = F L^-T.
   Eigen::MatrixXd g = prior_sqrt;
   llt.matrixU().solveInPlace<Eigen::OnTheRight>(g);
@@ -86,11 +110,19 @@ LatentPosterior latentPosterior(const Eigen::Ref<const Eigen::VectorXd>& mu,
   out.cov.triangularView<Eigen::StrictlyUpper>() = out.cov.transpose();
   const Eigen::VectorXd post_b = out.cov * evidence.b;
   out.mean = mu + post_b;
-  const double log_det_m = 2.0 * llt.matrixLLT().diagonal().array().log().sum();
-  out.log_marginal_likelihood =
-      -0.5 * (static_cast<double>(evidence.num_obs) * kLog2Pi + evidence.log_det_r + log_det_m +
-              evidence.quad - evidence.b.dot(post_b));
+  out.log_marginal_likelihood = logMarginal(evidence, llt, evidence.b.dot(post_b));
   return out;
+}
+
+double latentLogMarginalLikelihood(const Eigen::Ref<const Eigen::VectorXd>& mu,
+                                   const Eigen::Ref<const Eigen::MatrixXd>& prior_sqrt,
+                                   const LinearGaussianEvidence& evidence) {
+  const char* where = "latentLogMarginalLikelihood";
+  checkLatentSizes(where, mu.size(), prior_sqrt, evidence);
+  const Eigen::LLT<Eigen::MatrixXd> llt = whitenedInformation(where, prior_sqrt, evidence);
+  Eigen::VectorXd v = prior_sqrt.transpose() * evidence.b;
+  llt.matrixL().solveInPlace(v);
+  return logMarginal(evidence, llt, v.squaredNorm());
 }
 
 }  // namespace ttlab

@@ -55,4 +55,10 @@ LatentPosterior latentPosterior(const Eigen::Ref<const Eigen::VectorXd>& mu,
                                 const Eigen::Ref<const Eigen::MatrixXd>& prior_sqrt,
                                 const LinearGaussianEvidence& evidence);
 
+// latentPosterior(...).log_marginal_likelihood without forming the posterior: one n x n
+// factorisation and a vector solve (b^T post_cov b = |L^-1 F^T b|^2), about half the work.
+double latentLogMarginalLikelihood(const Eigen::Ref<const Eigen::VectorXd>& mu,
+                                   const Eigen::Ref<const Eigen::MatrixXd>& prior_sqrt,
+                                   const LinearGaussianEvidence& evidence);
+
 }  // namespace ttlab

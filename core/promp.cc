@@ -156,24 +156,41 @@ double ProMP::logLikelihood(const Eigen::Ref<const Eigen::VectorXd>& z,
   LinearGaussianEvidence evidence;
   evidence.reset(weightDim());
   Eigen::VectorXd phi(k);
+  Eigen::MatrixXd gram(k, k);
+  // Rows with every DoF observed (the usual case) share one factorisation of Sigma_y.
+  const Eigen::LLT<Eigen::MatrixXd> full_llt(sigma_y_);
+  const Eigen::MatrixXd full_precision =
+      full_llt.solve(Eigen::MatrixXd::Identity(dofs_, dofs_));
+  const double full_log_det = 2.0 * full_llt.matrixLLT().diagonal().array().log().sum();
+  std::vector<int> observed;
+  observed.reserve(dofs_);
+  Eigen::VectorXd resid(dofs_), u(dofs_);
   for (Eigen::Index t = 0; t < z.size(); ++t) {
-    std::vector<int> observed;
+    observed.clear();
     for (int d = 0; d < dofs_; ++d) {
       if (std::isfinite(y(t, d))) observed.push_back(d);
     }
     if (observed.empty()) continue;
     const int m = static_cast<int>(observed.size());
     basis_.evaluate(z[t], Derivative::kPosition, phi);
-    Eigen::MatrixXd r_oo(m, m);
-    Eigen::VectorXd resid(m);
+    resid.resize(m);
     for (int i = 0; i < m; ++i) {
       resid[i] = y(t, observed[i]) - phi.dot(mu_w_.segment(observed[i] * k, k));
-      for (int j = 0; j < m; ++j) r_oo(i, j) = sigma_y_(observed[i], observed[j]);
     }
-    Eigen::LLT<Eigen::MatrixXd> llt(r_oo);
-    const Eigen::MatrixXd precision = llt.solve(Eigen::MatrixXd::Identity(m, m));
-    const Eigen::VectorXd u = precision * resid;
-    const Eigen::MatrixXd gram = phi * phi.transpose();
+    Eigen::MatrixXd partial_precision;
+    double log_det = full_log_det;
+    if (m < dofs_) {
+      Eigen::MatrixXd r_oo(m, m);
+      for (int i = 0; i < m; ++i) {
+        for (int j = 0; j < m; ++j) r_oo(i, j) = sigma_y_(observed[i], observed[j]);
+      }
+      const Eigen::LLT<Eigen::MatrixXd> llt(r_oo);
+      partial_precision = llt.solve(Eigen::MatrixXd::Identity(m, m));
+      log_det = 2.0 * llt.matrixLLT().diagonal().array().log().sum();
+    }
+    const Eigen::MatrixXd& precision = m < dofs_ ? partial_precision : full_precision;
+    u.noalias() = precision * resid;
+    gram.noalias() = phi * phi.transpose();
     for (int i = 0; i < m; ++i) {
       evidence.b.segment(observed[i] * k, k) += phi * u[i];
       for (int j = 0; j < m; ++j) {
@@ -182,10 +199,10 @@ double ProMP::logLikelihood(const Eigen::Ref<const Eigen::VectorXd>& z,
       }
     }
     evidence.quad += resid.dot(u);
-    evidence.log_det_r += 2.0 * llt.matrixLLT().diagonal().array().log().sum();
+    evidence.log_det_r += log_det;
     evidence.num_obs += m;
   }
-  return latentPosterior(mu_w_, covarianceSquareRoot(sigma_w_), evidence).log_marginal_likelihood;
+  return latentLogMarginalLikelihood(mu_w_, covarianceSquareRoot(sigma_w_), evidence);
 }
 
 void ConditionWorkspace::resize(int dofs, int basis_size) {
