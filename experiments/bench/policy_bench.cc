@@ -2,20 +2,26 @@
 //
 // BM_ReplanCycle/<forecaster>: one re-planning cycle of Algorithm 5 (lines 5-8: forecast the ball,
 // choose t0 by the hitting likelihood, condition the ProMP on the start state and in task space on
-// the ball) for a ball seen for 40 frames (0.22 s at 180 Hz, mid-flight), with the striking ProMP
-// trained from 8 teacher strokes (8 RBFs + 2 polynomial terms per joint, KD = 70). Budget: one
-// 180 Hz camera period, 5.5 ms, on one core. Forecasters: 0 = physics, 1 = EKF.
+// the ball) for a gun ball seen from its launch for 40 frames (0.22 s at 180 Hz, mid-flight),
+// with the striking ProMP trained from 8 teacher strokes (8 RBFs + 2 polynomial terms per joint,
+// KD = 70). Budget: one 180 Hz camera period, 5.5 ms, on one core. Forecasters
+// (experiments/policy_forecasters.h, as configs/ball_models.yaml builds them): 0 = physics,
+// 1 = EKF, 2 = ball ProMP (80 recorded gun flights, 20 RBFs + 2 polynomial terms over 2 s), 3 = TVAE (T = 361, 128 hidden, K = 16, 30
+// decoder samples per forecast; trained here on 200 recorded flights for 20 epochs: the cost of a
+// forecast does not depend on how well the weights are trained, and a short training keeps the
+// set-up under a minute).
 #include <benchmark/benchmark.h>
 
+#include <array>
 #include <memory>
 #include <random>
 #include <vector>
 
-#include "core/ekf_forecaster.h"
-#include "core/physics_forecaster.h"
+#include "core/nn/nn_training.h"
 #include "core/promp_learning.h"
 #include "core/wam_kinematics.h"
 #include "policies/promp_policy.h"
+#include "experiments/policy_forecasters.h"
 #include "policies/teacher_policy.h"
 
 namespace ttlab {
@@ -56,28 +62,41 @@ std::shared_ptr<const StrikingModel> model() {
       std::make_shared<const WamKinematics>(config.arm.kinematics));
 }
 
+experiments::PolicyForecasterSetup forecasterSetup(int kind) {
+  experiments::PolicyForecasterSetup setup;
+  setup.kind = std::array{"physics", "ekf", "promp", "tvae"}.at(kind);
+  setup.flights = 200;
+  setup.promp.basis.num_rbf = 20;
+  setup.promp.basis.rbf_width = 0.03;
+  setup.promp.basis.poly_degree = 1;
+  setup.promp.span_s = 2.0;
+  setup.tvae.horizon_steps = 361;
+  setup.tvae.hidden_units = 128;
+  setup.tvae.latent_dim = 16;
+  setup.training.max_epochs = 20;
+  setup.training.threads = 1;
+  return setup;
+}
+
 void BM_ReplanCycle(benchmark::State& state) {
   static const std::shared_ptr<const StrikingModel> striking = model();
-  std::shared_ptr<const BallForecaster> forecaster;
-  if (state.range(0) == 0) {
-    forecaster = std::make_shared<const PhysicsForecaster>();
-  } else {
-    forecaster = std::make_shared<const EkfForecaster>();
-  }
+  const EpisodeConfig episode;
+  const experiments::GeometricVisionModel vision{0.005, 0.0, 0.0};
+  const std::shared_ptr<const BallForecaster> forecaster =
+      experiments::makePolicyForecaster(forecasterSetup(state.range(0)), episode, vision);
+  // Training may use more threads; a cycle is timed on one.
+  nn::setTorchThreads(1);
   ProMPPolicyConfig config;
   config.durations_s = {0.6, 0.65, 0.7};
   config.t0_horizon_s = 0.6;
   ProMPPolicy policy(striking, forecaster, config, 1);
-  std::mt19937_64 rng(3);
-  FlightOptions flight;
-  flight.duration_s = 0.3;
-  const Flight f = simulateBallFlight(BallParams{}, TableGeometry{}, tableSurface(), launch(rng), flight);
-  std::normal_distribution<double> noise(0.0, 0.005);
+  const SampledTrajectory flight =
+      experiments::recordGunFlights(episode, vision, 1, 0.3, 0.6, 3).front();
   std::vector<BallObservation> obs;
   for (int k = 0; k < 40; ++k) {
     BallObservation o;
-    o.t_s = f.samples[k].t_s;
-    o.p_WBall_m = f.samples[k].state.p_W + Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
+    o.t_s = flight.t0_s + k * flight.dt_s;
+    o.p_WBall_m = flight.p_WBall_m[k];
     obs.push_back(o);
   }
   RobotState robot;
@@ -89,7 +108,7 @@ void BM_ReplanCycle(benchmark::State& state) {
   }
   if (!policy.plan().valid) state.SkipWithError("no valid plan");
 }
-BENCHMARK(BM_ReplanCycle)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ReplanCycle)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace ttlab
