@@ -135,7 +135,9 @@ Interval wilsonInterval(std::int64_t successes, std::int64_t n, double level) {
   const double denom = 1.0 + z * z / nn;
   const double centre = (p + z * z / (2.0 * nn)) / denom;
   const double half = z * std::sqrt(p * (1.0 - p) / nn + z * z / (4.0 * nn * nn)) / denom;
-  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+  // At p = 0 (or 1) the bound is exactly 0 (or 1); the formula leaves round-off there (4e-19).
+  return {successes == 0 ? 0.0 : std::max(0.0, centre - half),
+          successes == n ? 1.0 : std::min(1.0, centre + half)};
 }
 
 std::vector<double> bootstrapMeans(const std::vector<double>& x, int resamples,

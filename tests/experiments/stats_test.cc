@@ -1,6 +1,8 @@
 // Tests for experiments/stats.h against published quantiles and textbook examples.
 #include <gtest/gtest.h>
 
+#include <cstdint>
+
 #include "experiments/stats.h"
 
 namespace ttlab::experiments {
@@ -34,6 +36,11 @@ TEST(StatsTest, IntervalsMatchWorkedExamples) {
   // Zero successes still give a non-degenerate upper bound (the "rule of three" region).
   EXPECT_GT(wilsonInterval(0, 100).hi, 0.03);
   EXPECT_DOUBLE_EQ(wilsonInterval(0, 100).lo, 0.0);
+  // All or none: the bound is exactly 0 or 1 at every n (500 used to print 4.3e-19).
+  for (const std::int64_t n : {7, 16, 500, 2000}) {
+    EXPECT_EQ(wilsonInterval(0, n).lo, 0.0) << n;
+    EXPECT_EQ(wilsonInterval(n, n).hi, 1.0) << n;
+  }
   // t interval of {1,2,3,4}: 2.5 +- 3.1824 * 1.29099 / 2.
   const Interval t = meanInterval({1, 2, 3, 4});
   EXPECT_NEAR(t.hi - 2.5, 3.18245 * 1.2909944 / 2.0, 1e-4);
