@@ -15,12 +15,16 @@ params:
   policy: promp
   demos: 8
   demo_seed: 1
+  # The consistent teacher of table_2_3.yaml (every demonstration hits at mid-stroke, one target
+  # region; README "What the demonstrations teach").
+  teacher: {swing_min_s: 0.4, swing_max_s: 0.4, follow_s: 0.4, target_sd_m: 0.05,
+            flight_time_min_s: 0.55, flight_time_max_s: 0.6}
   basis: {num_rbf: 8, rbf_width: 0.1, poly_degree: 1}
   replanning: true
   hit_prior: gaussian
-  log_likelihood_threshold: -10
+  log_likelihood_threshold: -2   # configs/safety.yaml: -10 chases net-roll balls into the table
   replan_interval_s: 0.0166667
-  vision: {noise_m: 0.005, miss_prob: 0.05}
+  vision: {mode: geometric, pixel_noise_px: 1.3, detection_miss_prob: 0.05, detection_outlier_prob: 0.05}
   gun: {speed_mps: 6.0, speed_spread_mps: 0.3, elevation_rad: 0.35, elevation_spread_rad: 0.05}
   ball_model:
     seed: 1

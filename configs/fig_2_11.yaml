@@ -20,14 +20,14 @@ params:
   # the defaults (swing 0.35-0.45 s, follow 0.35 s, target sd 12 cm, flight 0.45-0.6 s) the
   # best cell returned 22/60 instead of 45/60 (development seed 7777; README).
   teacher: {swing_min_s: 0.4, swing_max_s: 0.4, follow_s: 0.4, target_sd_m: 0.05,
-            flight_time_min_s: 0.5, flight_time_max_s: 0.55}
+            flight_time_min_s: 0.55, flight_time_max_s: 0.6}
   basis: {num_rbf: 8, rbf_width: 0.1, poly_degree: 1}
   replanning: true
   hit_prior: gaussian
   forecaster: physics
-  log_likelihood_threshold: -10
+  log_likelihood_threshold: -2   # configs/safety.yaml: -10 chases net-roll balls into the table
   replan_interval_s: 0.0166667
-  vision: {noise_m: 0.005, miss_prob: 0.05}
+  vision: {mode: geometric, pixel_noise_px: 1.3, detection_miss_prob: 0.05, detection_outlier_prob: 0.05}
   bootstrap: {resamples: 5000, sample_trials: 50}
   gun: {speed_mps: 6.0, speed_spread_mps: 0.3, elevation_rad: 0.35, elevation_spread_rad: 0.05}
 reference:

@@ -13,12 +13,16 @@ params:
   policy: promp
   demos: 8
   demo_seed: 1
+  # The consistent teacher of table_2_3.yaml (every demonstration hits at mid-stroke, one target
+  # region; README "What the demonstrations teach").
+  teacher: {swing_min_s: 0.4, swing_max_s: 0.4, follow_s: 0.4, target_sd_m: 0.05,
+            flight_time_min_s: 0.55, flight_time_max_s: 0.6}
   basis: {num_rbf: 8, rbf_width: 0.1, poly_degree: 1}
   learning: map
   forecaster: physics
   replanning: true
   hit_prior: gaussian
-  log_likelihood_threshold: -10
+  log_likelihood_threshold: -2   # configs/safety.yaml: -10 chases net-roll balls into the table
   replan_interval_s: 0.0166667   # the thesis's 60 Hz vision rate
   vision:
     mode: rendered
