@@ -200,20 +200,6 @@ vision::ConsensusOptions consensusOptions(const Params& p) {
   return options;
 }
 
-// Where the tracker must find the ball: over the table and both robots' reach (the region of
-// `ttlab train detector --source rendered`).
-const Eigen::AlignedBox3d kDetectorTrainingRegion(Eigen::Vector3d(-0.8, -1.8, 0.8),
-                                                  Eigen::Vector3d(0.8, 1.8, 1.6));
-
-// The 5x5 unit trained on `frames` rendered frames of the scene's own cameras (a ball uniform in
-// kDetectorTrainingRegion per frame; labels = projected centre and radius), default options.
-vision::BallClassifier trainOnRenderedFrames(int frames, std::mt19937_64& rng) {
-  RenderedLab lab;
-  return vision::trainBallClassifier(
-      renderLabelledImages(lab, frames, kDetectorTrainingRegion, rng), vision::TrainingOptions{},
-      rng, nullptr);
-}
-
 class ConsensusAccuracy final : public Experiment {
  public:
   explicit ConsensusAccuracy(const Params& p)

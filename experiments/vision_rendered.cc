@@ -81,4 +81,11 @@ std::vector<vision::LabelledImage> renderLabelledImages(RenderedLab& lab, int fr
   return out;
 }
 
+vision::BallClassifier trainOnRenderedFrames(int frames, std::mt19937_64& rng) {
+  RenderedLab lab;
+  return vision::trainBallClassifier(
+      renderLabelledImages(lab, frames, kDetectorTrainingRegion_W, rng), vision::TrainingOptions{},
+      rng, nullptr);
+}
+
 }  // namespace ttlab::experiments

@@ -55,4 +55,13 @@ std::vector<vision::LabelledImage> renderLabelledImages(RenderedLab& lab, int fr
                                                         const Eigen::AlignedBox3d& region_W,
                                                         std::mt19937_64& rng);
 
+// Where the tracker must find the ball: over the table and both robots' reach (m, world frame).
+inline const Eigen::AlignedBox3d kDetectorTrainingRegion_W(Eigen::Vector3d(-0.8, -1.8, 0.8),
+                                                           Eigen::Vector3d(0.8, 1.8, 1.6));
+
+// The 5x5 unit trained (default options) on `frames` rendered frames of the scene's own cameras,
+// a ball uniform in kDetectorTrainingRegion_W per frame: the detector of fig_3_4,
+// table_3_1_rendered, vision_agreement and `ttlab train detector --source rendered`.
+vision::BallClassifier trainOnRenderedFrames(int frames, std::mt19937_64& rng);
+
 }  // namespace ttlab::experiments
