@@ -16,12 +16,13 @@
 //            the 5x5 unit + Algorithm 6 per image (trained in prepare() on `train_frames` rendered
 //            frames from makeRng(train_seed) as table_3_1_rendered, or loaded from `classifier`),
 //            then consensus.
-//   geometric: experiments/forecast_vision.h with `vision.*` (fig_4_3's spin values by default:
-//            1.3 px noise, outlier_prob 0.05, miss_prob 0.05, robust consensus with the play-volume
-//            gate). Its per-camera reports are needed, so the runner repeats GeometricVision's
-//            steps (simulateDetections, then each report lost with miss_prob, then consensus)
-//            and checks on every frame that the position equals GeometricVision::observe from
-//            the same generator state, bit for bit (a runner error otherwise).
+//   geometric: experiments/forecast_vision.h with `vision.*` (by default the values meant for
+//            fig_4_3's spin dataset: 1.3 px noise, outlier_prob 0.05, miss_prob 0.05, robust
+//            consensus with the play-volume gate). Its per-camera reports are needed, so the
+//            runner repeats GeometricVision's steps (simulateDetections, then each report lost
+//            with miss_prob, then consensus) and checks on every frame that the position equals
+//            GeometricVision::observe from the same generator state, bit for bit (a runner
+//            error otherwise).
 // Both pipelines use vision.method, epsilon_px and gate_m for consensus; noise_px, outlier_prob and
 // miss_prob concern the geometric one only.
 //
@@ -360,7 +361,9 @@ class VisionAgreement final : public Experiment {
         mj_ray(m, world.data(), c_W.data(), ray_W.data(), drawn_groups, 1, -1, &geom);
         (*r)[cameraIndex(c, kHidden)] = geom >= 0 && m->geom_bodyid[geom] != ball_body;
       }
-      if (const auto found = detector.detect(images[c])) obs->push_back({c, found->u_px, found->v_px});
+      if (const auto found = detector.detect(images[c])) {
+        obs->push_back({c, found->u_px, found->v_px});
+      }
     }
   }
 
