@@ -3,8 +3,16 @@
 // (Algorithm 3) through the Barrett WAM kinematics, for D = 7 DoFs and KD in {35, ..., 350}
 // (K = KD / 7 basis functions: experiments::syntheticStrikeProMP). Models are random but fixed
 // (seeded); workspaces are sized once, so the timed loop allocates nothing.
+//
+// BM_LatentLogLikelihood/<n>/<alone>: the log marginal likelihood of observations under a
+// Gaussian latent of dimension n (the ball ProMP's n = 66 is its launch-time search's unit of
+// work), by the whole posterior (alone = 0: latentPosterior) or the marginal alone (alone = 1:
+// latentLogMarginalLikelihood), so the two versions are compared in one run.
 #include <benchmark/benchmark.h>
 
+#include <random>
+
+#include "core/gaussian.h"
 #include "core/promp.h"
 #include "core/task_space.h"
 #include "core/wam_kinematics.h"
@@ -51,10 +59,40 @@ void BM_ConditionTaskSpace(benchmark::State& state) {
   state.counters["gauss_newton_iterations"] = iterations;
 }
 
+void BM_LatentLogLikelihood(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  std::mt19937_64 rng(66);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  auto randomMatrix = [&](int rows, int cols) {
+    Eigen::MatrixXd m(rows, cols);
+    for (double& v : m.reshaped()) v = normal(rng);
+    return m;
+  };
+  // A well-conditioned prior and the information of 3n scalar observations.
+  const Eigen::MatrixXd a = randomMatrix(n, n);
+  const Eigen::MatrixXd prior_cov = a * a.transpose() / n + Eigen::MatrixXd::Identity(n, n);
+  const Eigen::MatrixXd prior_sqrt = covarianceSquareRoot(prior_cov);
+  const Eigen::VectorXd mu = randomMatrix(n, 1);
+  const Eigen::MatrixXd h = randomMatrix(3 * n, n);
+  LinearGaussianEvidence evidence;
+  evidence.reset(n);
+  evidence.information = h.transpose() * h;
+  evidence.b = h.transpose() * randomMatrix(3 * n, 1);
+  evidence.quad = 3.0 * n;
+  evidence.num_obs = 3 * n;
+  const bool alone = state.range(1) != 0;
+  for (auto _ : state) {
+    const double ll = alone ? latentLogMarginalLikelihood(mu, prior_sqrt, evidence)
+                            : latentPosterior(mu, prior_sqrt, evidence).log_marginal_likelihood;
+    benchmark::DoNotOptimize(ll);
+  }
+}
+
 BENCHMARK(BM_ConditionJointSpace)->Arg(35)->Arg(70)->Arg(140)->Arg(210)->Arg(280)->Arg(350)
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ConditionTaskSpace)->Arg(35)->Arg(70)->Arg(140)->Arg(210)->Arg(280)->Arg(350)
     ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_LatentLogLikelihood)->ArgsProduct({{66}, {0, 1}})->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace ttlab
