@@ -80,9 +80,7 @@ PolicyVisionConfig readPolicyVision(const Params& p) {
   }
   c.classifier_path = p.has("classifier") ? p.path("classifier") : "";
   c.train_frames = static_cast<int>(p.integer("train_frames", 40, 1, 100000));
-  const Params det = p.section("detector");
-  c.detector.high_probability = det.number("high_probability", 0.5, 1e-6, 1 - 1e-6);
-  c.detector.low_probability = det.number("low_probability", 0.2, 1e-6, 1 - 1e-6);
+  c.detector = readDetectorOptions(p.section("detector"));
   const Params video = p.section("video");
   c.video_file = video.string("file", "episode.mp4");
   c.video_trial = video.integer("trial", -1, -1);

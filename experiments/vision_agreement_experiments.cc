@@ -135,9 +135,7 @@ class VisionAgreement final : public Experiment {
     classifier_path_ = p.has("classifier") ? p.path("classifier") : "";
     train_frames_ = static_cast<int>(p.integer("train_frames", 40, 1, 100000));
     train_seed_ = static_cast<std::uint64_t>(p.integer("train_seed", 1, 0));
-    const Params det = p.section("detector");
-    detector_options_.high_probability = det.number("high_probability", 0.5, 1e-6, 1 - 1e-6);
-    detector_options_.low_probability = det.number("low_probability", 0.2, 1e-6, 1 - 1e-6);
+    detector_options_ = readDetectorOptions(p.section("detector"));
     options_.method = vision_.method;
     options_.epsilon_px = vision_.epsilon_px;
     options_.workspace_W = vision_.gate_W;

@@ -279,9 +279,7 @@ class RenderedConsensusAccuracy final : public Experiment {
     classifier_path_ = p.has("classifier") ? p.path("classifier") : "";
     train_frames_ = static_cast<int>(p.integer("train_frames", 40, 1, 100000));
     train_seed_ = static_cast<std::uint64_t>(p.integer("train_seed", 1, 0));
-    const Params det = p.section("detector");
-    detector_options_.high_probability = det.number("high_probability", 0.5, 1e-6, 1 - 1e-6);
-    detector_options_.low_probability = det.number("low_probability", 0.2, 1e-6, 1 - 1e-6);
+    detector_options_ = readDetectorOptions(p.section("detector"));
   }
 
   std::vector<MetricSpec> metrics() const override {
@@ -552,9 +550,7 @@ class RacketTracking final : public Experiment {
     blob_options_.min_score = blob.number("min_score", blob_options_.min_score, 0.0, 1.0);
     blob_options_.disc_radius_px =
         static_cast<int>(blob.integer("disc_radius_px", blob_options_.disc_radius_px, 1, 100));
-    const Params det = p.section("detector");
-    detector_options_.high_probability = det.number("high_probability", 0.5, 1e-6, 1 - 1e-6);
-    detector_options_.low_probability = det.number("low_probability", 0.2, 1e-6, 1 - 1e-6);
+    detector_options_ = readDetectorOptions(p.section("detector"));
   }
 
   std::vector<MetricSpec> metrics() const override {

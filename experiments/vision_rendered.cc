@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "experiments/params.h"
 #include "sim/camera_rig.h"
 #include "sim/renderer.h"
 #include "sim/world.h"
@@ -86,6 +87,13 @@ vision::BallClassifier trainOnRenderedFrames(int frames, std::mt19937_64& rng) {
   return vision::trainBallClassifier(
       renderLabelledImages(lab, frames, kDetectorTrainingRegion_W, rng), vision::TrainingOptions{},
       rng, nullptr);
+}
+
+vision::DetectorOptions readDetectorOptions(const Params& detector) {
+  vision::DetectorOptions options;
+  options.high_probability = detector.number("high_probability", 0.5, 1e-6, 1 - 1e-6);
+  options.low_probability = detector.number("low_probability", 0.2, 1e-6, 1 - 1e-6);
+  return options;
 }
 
 }  // namespace ttlab::experiments

@@ -15,6 +15,7 @@
 #include <opencv2/core.hpp>
 
 #include "vision/ball_classifier.h"
+#include "vision/ball_detector.h"
 #include "vision/camera.h"
 
 namespace ttlab {
@@ -25,6 +26,8 @@ class Renderer;
 }  // namespace ttlab
 
 namespace ttlab::experiments {
+
+class Params;
 
 class RenderedLab {
  public:
@@ -63,5 +66,9 @@ inline const Eigen::AlignedBox3d kDetectorTrainingRegion_W(Eigen::Vector3d(-0.8,
 // a ball uniform in kDetectorTrainingRegion_W per frame: the detector of fig_3_4,
 // table_3_1_rendered, vision_agreement and `ttlab train detector --source rendered`.
 vision::BallClassifier trainOnRenderedFrames(int frames, std::mt19937_64& rng);
+
+// A config's `detector:` section (Algorithm 6's thresholds): {high_probability, low_probability},
+// each in (0, 1), defaults 0.5 and 0.2.
+vision::DetectorOptions readDetectorOptions(const Params& detector);
 
 }  // namespace ttlab::experiments
