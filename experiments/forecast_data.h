@@ -35,12 +35,15 @@ struct FlightDataConfig {
   double noise_m = 0.01;
   double missing_prob = 0.0;
   double outlier_prob = 0.0;
-  // Launch: p = (x, 1.6, z), v = (vx, -vy, vz), each uniform in its range.
+  // Launch: p = (x, 1.6, z), v = (vx, -vy, vz), each uniform in its range. vy and vz span the
+  // world's BallGun (sim/ball_gun.h: 6 +- 0.3 m/s at 0.35 +- 0.05 rad elevation), so the balls
+  // clear the net and bounce on the robot's half (y in [-0.95, -0.45] m for 90% of them); slower
+  // launches land on the gun's half and hit the net.
   double x_range_m[2] = {-0.3, 0.3};
   double z_range_m[2] = {0.9, 1.1};
   double vx_range_mps[2] = {-0.5, 0.5};
-  double vy_range_mps[2] = {4.0, 5.5};
-  double vz_range_mps[2] = {0.5, 1.5};
+  double vy_range_mps[2] = {5.2, 6.0};
+  double vz_range_mps[2] = {1.6, 2.4};
   // Spin: magnitude uniform in [0, spin_max_rad_s] about a uniformly random axis (0 = no spin).
   double spin_max_rad_s = 0.0;
 
@@ -60,7 +63,8 @@ FlightDataSet simulateFlights(const FlightDataConfig& config, std::uint64_t seed
 // optional and defaults to the struct's value.
 nn::TvaeConfig readTvaeConfig(const Params& p);
 nn::LstmConfig readLstmConfig(const Params& p);
-nn::NnTrainOptions readTrainOptions(const Params& p);
+// readTrainOptions: unset keys keep `defaults`' values.
+nn::NnTrainOptions readTrainOptions(const Params& p, const nn::NnTrainOptions& defaults = {});
 
 // A saved TVAE or LSTM, whichever the file holds (std::runtime_error naming the path otherwise).
 std::shared_ptr<const BallForecaster> loadForecasterModel(const std::string& path);
