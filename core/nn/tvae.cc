@@ -14,8 +14,14 @@ namespace {
 
 using detail::Normalizer;
 
-// Residual output (tvae.h): baseline features appended to the network input after x and x-hat.
+// Residual output (tvae.h): baseline features appended to the network input after x and x-hat
+// (p_0, v, t_n), plus (bounce predicted, contact time) with baseline_bounce.
 constexpr int kBaselineFeatures = 7;
+constexpr int kBounceFeatures = 2;
+// Baseline bounce: observations this close to the plane (or below it) mean the ball has reached
+// the table or left it, and this many of them are needed (fewer may be outliers).
+constexpr double kBounceReached_m = 0.03;
+constexpr int kBounceReachedPoints = 3;
 // A fitted point further than this from the baseline is rejected as an outlier (the vision's
 // inliers are ~1 cm off; a constant-velocity line misses a 30-frame parabola by < 2 cm).
 constexpr double kBaselineOutlier_m = 0.10;
@@ -25,22 +31,35 @@ constexpr int kBaselineLinePoints = 5;
 constexpr double kBaselineMaxChange = 50.0;
 
 int inputSize(const TvaeConfig& c) {
-  return 4 * c.horizon_steps + (c.output == TvaeOutput::kResidual ? kBaselineFeatures : 0);
+  if (c.output != TvaeOutput::kResidual) return 4 * c.horizon_steps;
+  return 4 * c.horizon_steps + kBaselineFeatures + (c.baseline_bounce ? kBounceFeatures : 0);
 }
 
+// The baseline's bounce, estimated from the training flights (tvae.h).
+struct BounceModel {
+  double plane_z_m = std::numeric_limits<double>::quiet_NaN();
+  Eigen::Vector3d restitution = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+};
+
 // The residual output's baseline in normalised units, b_k = c0 + c1 tau + c2 tau^2 with
-// tau = (k - anchor) / T and c2 the data's median acceleration (fixed, not fitted), and the gain
-// g_k of the network's correction: y-hat_k = b_k + g_k r_k.
+// tau = (k - anchor) / T and c2 the data's median acceleration (fixed, not fitted), plus
+// dv (tau - tau_b) after a predicted bounce at tau_b; and the gain g_k of the network's
+// correction: y-hat_k = b_k + g_k r_k.
 struct Baseline {
   Eigen::Vector3d c0 = Eigen::Vector3d::Zero();
   Eigen::Vector3d c1 = Eigen::Vector3d::Zero();
   Eigen::Vector3d c2 = Eigen::Vector3d::Zero();
   int anchor = 0;
   bool fitted = false;  // false: no observations, b = 0 and g = 1 (an absolute prediction)
+  bool bounces = false;
+  double tau_b = 0.0;
+  Eigen::Vector3d dv = Eigen::Vector3d::Zero();
 
   Eigen::Vector3d at(int k, int T) const {
     const double tau = static_cast<double>(k - anchor) / T;
-    return c0 + tau * c1 + (tau * tau) * c2;
+    Eigen::Vector3d b = c0 + tau * c1 + (tau * tau) * c2;
+    if (bounces && tau > tau_b) b += (tau - tau_b) * dv;
+    return b;
   }
   // Per axis, normalised units per unit of r: r = 1 is a velocity change of 1 m/s at the newest
   // fitted point, i.e. (t_k - t_anchor) * 1 m/s / scale. The extrapolation is right at its
@@ -52,13 +71,17 @@ struct Baseline {
     const double since_s = std::max(0, k - anchor) * dt_s;
     return norm.scale_m.cwiseInverse() * since_s;
   }
-  void writeFeatures(float* xm, int T) const {
+  void writeFeatures(float* xm, int T, bool with_bounce) const {
     float* f = xm + 4 * T;
     for (int d = 0; d < 3; ++d) {
       f[d] = static_cast<float>(c0[d]);
       f[3 + d] = static_cast<float>(c1[d]);
     }
     f[6] = static_cast<float>(anchor) / static_cast<float>(T);
+    if (with_bounce) {
+      f[7] = bounces ? 1.0f : 0.0f;
+      f[8] = bounces ? static_cast<float>(tau_b) : 0.0f;
+    }
   }
 };
 
@@ -67,13 +90,49 @@ struct TimedPoint {
   Eigen::Vector3d p_m;
 };
 
+// The first descending crossing (tau > 0) of the baseline z(tau) = c0 + c1 tau + h tau^2
+// (metres) through the bounce plane, and the velocity change there; none if the observations
+// have already reached the plane.
+void addBounce(std::span<const TimedPoint> all, const Eigen::Vector3d& c0_m,
+               const Eigen::Vector3d& c1_m, const Eigen::Vector3d& h_m, const Normalizer& norm,
+               const BounceModel& bounce, Baseline* b) {
+  int reached = 0;
+  for (const TimedPoint& p : all) reached += p.p_m.z() < bounce.plane_z_m + kBounceReached_m;
+  if (reached >= kBounceReachedPoints || c0_m.z() <= bounce.plane_z_m) return;
+  // h tau^2 + c1 tau + (c0 - plane) = 0; with h < 0 (gravity) and c0 above the plane exactly one
+  // root is positive, and z descends there.
+  const double qa = h_m.z(), qb = c1_m.z(), qc = c0_m.z() - bounce.plane_z_m;
+  double tau_b;
+  if (std::abs(qa) < 1e-12) {
+    if (qb >= 0) return;
+    tau_b = -qc / qb;
+  } else {
+    const double disc = qb * qb - 4 * qa * qc;
+    if (disc < 0) return;
+    const double r1 = (-qb + std::sqrt(disc)) / (2 * qa), r2 = (-qb - std::sqrt(disc)) / (2 * qa);
+    tau_b = std::numeric_limits<double>::infinity();
+    for (double r : {r1, r2}) {
+      if (r > 0 && 2 * qa * r + qb < 0) tau_b = std::min(tau_b, r);
+    }
+    if (!std::isfinite(tau_b)) return;
+  }
+  const Eigen::Vector3d v_m = c1_m + 2 * tau_b * h_m;  // metres per unit tau at contact
+  b->bounces = true;
+  b->tau_b = tau_b;
+  b->dv = (bounce.restitution - Eigen::Vector3d::Ones())
+              .cwiseProduct(v_m)
+              .cwiseQuotient(norm.scale_m);
+}
+
 // Least-squares line (on top of the fixed quadratic term half_accel_m tau^2, metres) of the newest
 // `fit_steps` points (oldest first), with
 // the worst point dropped while it is more than kBaselineOutlier_m off (at most a third of them).
 // With fewer than kBaselineLinePoints points the slope of a few noisy (or outlying) points would
 // extrapolate wildly: their mean instead. No points: the zero baseline (the data's mean).
+// `bounce` (may be null) adds the predicted bounce.
 Baseline fitBaseline(std::span<const TimedPoint> all, int fit_steps, int T,
-                     const Eigen::Vector3d& half_accel_m, const Normalizer& norm) {
+                     const Eigen::Vector3d& half_accel_m, const Normalizer& norm,
+                     const BounceModel* bounce) {
   Baseline b;
   if (all.empty()) return b;
   b.fitted = true;
@@ -125,6 +184,8 @@ Baseline fitBaseline(std::span<const TimedPoint> all, int fit_steps, int T,
   }
   b.c0 = norm.toNet(c0_m);
   b.c1 = c1_m.cwiseQuotient(norm.scale_m).cwiseMax(-kBaselineMaxChange).cwiseMin(kBaselineMaxChange);
+  if (bounce != nullptr) addBounce(all, c0_m, b.c1.cwiseProduct(norm.scale_m), half_accel_m,
+                                   norm, *bounce, &b);
   return b;
 }
 
@@ -218,6 +279,8 @@ struct TvaeForecaster::Impl {
     const double span_s = config.horizon_steps * config.dt_s;
     return 0.5 * span_s * span_s * baseline_accel_mps2;
   }
+  BounceModel bounce;  // baseline_bounce only
+  const BounceModel* baselineBounce() const { return config.baseline_bounce ? &bounce : nullptr; }
   std::shared_ptr<TvaeNet> net;
 
   Batch makeBatch(std::span<const SampledTrajectory> data, std::span<const int> indices,
@@ -278,11 +341,11 @@ struct TvaeForecaster::Impl {
         }
       }
       if (residual) {
-        fitBaseline(pts_full, config.baseline_fit_steps, T, halfAccel_m(), norm)
-            .writeFeatures(fi, T);
-        const Baseline base =
-            fitBaseline(pts_part, config.baseline_fit_steps, T, halfAccel_m(), norm);
-        base.writeFeatures(pi, T);
+        fitBaseline(pts_full, config.baseline_fit_steps, T, halfAccel_m(), norm, baselineBounce())
+            .writeFeatures(fi, T, config.baseline_bounce);
+        const Baseline base = fitBaseline(pts_part, config.baseline_fit_steps, T, halfAccel_m(),
+                                          norm, baselineBounce());
+        base.writeFeatures(pi, T, config.baseline_bounce);
         float* bi = b.baseline.data_ptr<float>() + i * T * 3;
         float* gi = b.gain.data_ptr<float>() + i * T * 3;
         for (int k = 0; k < T; ++k) {
@@ -346,8 +409,9 @@ struct TvaeForecaster::Impl {
     // Observations need not be time-ordered; the fit takes the newest ones.
     std::stable_sort(pts.begin(), pts.end(),
                      [](const TimedPoint& a, const TimedPoint& b) { return a.step < b.step; });
-    const Baseline base = fitBaseline(pts, config.baseline_fit_steps, T, halfAccel_m(), norm);
-    base.writeFeatures(xm, T);
+    const Baseline base =
+        fitBaseline(pts, config.baseline_fit_steps, T, halfAccel_m(), norm, baselineBounce());
+    base.writeFeatures(xm, T, config.baseline_bounce);
     return base;
   }
 
@@ -376,6 +440,52 @@ void checkConfig(const TvaeConfig& c) {
               ", expected >= 2");
   TTLAB_CHECK(c.prior_path_weight >= 0.0 && c.prior_path_weight <= 1.0, where,
               "prior_path_weight = ", c.prior_path_weight, ", expected in [0, 1]");
+  TTLAB_CHECK(!c.baseline_bounce || c.output == TvaeOutput::kResidual, where,
+              "baseline_bounce needs output residual, got output ", tvaeOutputName(c.output));
+}
+
+// Least-squares parabola p(t) = C^T (1, t, t^2) through (t_i, p_i); false unless every residual
+// is below max_residual_m.
+bool fitParabola(const std::vector<double>& t, const std::vector<Eigen::Vector3d>& p,
+                 double max_residual_m, Eigen::Matrix3d* C) {
+  const int n = static_cast<int>(t.size());
+  Eigen::MatrixXd A(n, 3), Y(n, 3);
+  for (int i = 0; i < n; ++i) {
+    A.row(i) << 1.0, t[i], t[i] * t[i];
+    Y.row(i) = p[i].transpose();
+  }
+  *C = (A.transpose() * A).ldlt().solve(A.transpose() * Y);
+  return (Y - A * *C).rowwise().norm().maxCoeff() < max_residual_m;
+}
+
+// Least-squares line p(t) = c0 + c1 t + a t^2 / 2 through (t_i, p_i) for a fixed acceleration a;
+// false unless every residual is below max_residual_m.
+bool fitLine(const std::vector<double>& t, const std::vector<Eigen::Vector3d>& p,
+             const Eigen::Vector3d& a, double max_residual_m, Eigen::Vector3d* c0,
+             Eigen::Vector3d* c1) {
+  const int n = static_cast<int>(t.size());
+  double s1 = 0, s2 = 0;
+  Eigen::Vector3d y0 = Eigen::Vector3d::Zero(), y1 = Eigen::Vector3d::Zero();
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3d y = p[i] - 0.5 * t[i] * t[i] * a;
+    s1 += t[i];
+    s2 += t[i] * t[i];
+    y0 += y;
+    y1 += t[i] * y;
+  }
+  const double det = n * s2 - s1 * s1;
+  if (n < 2 || det <= 0) return false;
+  *c1 = (n * y1 - s1 * y0) / det;
+  *c0 = (y0 - s1 * *c1) / n;
+  for (int i = 0; i < n; ++i) {
+    if ((p[i] - *c0 - t[i] * *c1 - 0.5 * t[i] * t[i] * a).norm() >= max_residual_m) return false;
+  }
+  return true;
+}
+
+double median(std::vector<double>& v) {
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
 }
 
 // Median over the training flights of the acceleration of least-squares parabolas fitted to
@@ -393,26 +503,86 @@ Eigen::Vector3d medianAcceleration(std::span<const SampledTrajectory> data) {
         t.push_back((k - s - 0.5 * (kBlock - 1)) * traj.dt_s);
         p.push_back(traj.p_WBall_m[k]);
       }
-      const int n = static_cast<int>(t.size());
-      if (n < 20) continue;
-      Eigen::MatrixXd A(n, 3), Y(n, 3);
-      for (int i = 0; i < n; ++i) {
-        A.row(i) << 1.0, t[i], t[i] * t[i];
-        Y.row(i) = p[i].transpose();
-      }
-      const Eigen::Matrix3d C = (A.transpose() * A).ldlt().solve(A.transpose() * Y);
-      if ((Y - A * C).rowwise().norm().maxCoeff() > kBaselineOutlier_m) continue;
+      Eigen::Matrix3d C;
+      if (t.size() < 20 || !fitParabola(t, p, kBaselineOutlier_m, &C)) continue;
       ax.push_back(2 * C(2, 0));
       ay.push_back(2 * C(2, 1));
       az.push_back(2 * C(2, 2));
     }
   }
   if (ax.empty()) return Eigen::Vector3d::Zero();
-  auto median = [](std::vector<double>& v) {
-    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-    return v[v.size() / 2];
-  };
   return {median(ax), median(ay), median(az)};
+}
+
+// The baseline bounce (tvae.h): medians over the training flights of the plane height and the
+// velocity ratios of their first bounce. A bounce is the first local minimum of z (over +-8
+// steps) with >= 12 valid points in each of the 25-step windows 2 steps either side whose
+// trajectories under the baseline's acceleration `accel_mps2` fit within 5 cm and descend / rise
+// at > 0.5 m/s at the contact, taken where the two sides' z meet. A ratio on x or y needs
+// > 0.5 m/s of approach speed along it (else it is 1 if no flight gives one).
+BounceModel medianBounce(std::span<const SampledTrajectory> data,
+                         const Eigen::Vector3d& accel_mps2) {
+  constexpr int kLocal = 8, kGap = 2, kWindow = 25, kMinPoints = 12;
+  constexpr double kMinSpeed_mps = 0.5, kMaxResidual_m = 0.05;
+  std::vector<double> plane, ratio[3];
+  for (const auto& traj : data) {
+    const int L = traj.size();
+    for (int k = kGap + kMinPoints; k + kGap + kMinPoints < L; ++k) {
+      const Eigen::Vector3d& pk = traj.p_WBall_m[k];
+      if (!pk.allFinite()) continue;
+      bool local_min = true;
+      for (int j = std::max(0, k - kLocal); j <= std::min(L - 1, k + kLocal) && local_min; ++j) {
+        const Eigen::Vector3d& pj = traj.p_WBall_m[j];
+        local_min = !pj.allFinite() || pj.z() >= pk.z();
+      }
+      if (!local_min) continue;
+      // Lines c0 + c1 t under the fixed acceleration a either side of `center` (2 steps left out
+      // each side; t in seconds from frame k) and their meeting time t_c; false if a side does
+      // not fit. (Free parabolas would extrapolate the noise to the contact ~5x more.)
+      Eigen::Vector3d b0, b1, a0, a1;
+      double t_c = 0.0;
+      auto fitSides = [&](int center) {
+        std::vector<double> tb, ta;
+        std::vector<Eigen::Vector3d> pb, pa;
+        const int j_end = std::min(L - 1, center + kGap + kWindow);
+        for (int j = std::max(0, center - kGap - kWindow); j <= j_end; ++j) {
+          if (!traj.p_WBall_m[j].allFinite() || std::abs(j - center) < kGap) continue;
+          (j < center ? tb : ta).push_back((j - k) * traj.dt_s);
+          (j < center ? pb : pa).push_back(traj.p_WBall_m[j]);
+        }
+        if (static_cast<int>(tb.size()) < kMinPoints || static_cast<int>(ta.size()) < kMinPoints ||
+            !fitLine(tb, pb, accel_mps2, kMaxResidual_m, &b0, &b1) ||
+            !fitLine(ta, pa, accel_mps2, kMaxResidual_m, &a0, &a1)) {
+          return false;
+        }
+        const double t0 = (center - k) * traj.dt_s;
+        const double slope = b1.z() - a1.z();
+        t_c = std::abs(slope) > 1e-9 ? (a0.z() - b0.z()) / slope : t0;
+        if (std::abs(t_c - t0) > kLocal * traj.dt_s) t_c = t0;
+        return true;
+      };
+      // The minimum frame of noisy positions may be a step or two off the contact: fit again
+      // around the frame nearest the first estimate, so neither side holds the other's points.
+      if (!fitSides(k)) continue;
+      const int center = k + static_cast<int>(std::lround(t_c / traj.dt_s));
+      if (center != k && !fitSides(center)) continue;
+      const Eigen::Vector3d v_before = b1 + t_c * accel_mps2;
+      const Eigen::Vector3d v_after = a1 + t_c * accel_mps2;
+      if (v_before.z() > -kMinSpeed_mps || v_after.z() < kMinSpeed_mps) continue;
+      plane.push_back(b0.z() + t_c * b1.z() + 0.5 * t_c * t_c * accel_mps2.z());
+      for (int d = 0; d < 3; ++d) {
+        if (std::abs(v_before[d]) > kMinSpeed_mps) ratio[d].push_back(v_after[d] / v_before[d]);
+      }
+      break;  // the first bounce only
+    }
+  }
+  BounceModel m;
+  TTLAB_CHECK(!plane.empty(), "TvaeForecaster::train",
+              "baseline_bounce: no bounce found in the training flights (expected a local minimum "
+              "of z with a parabola descending into it and one rising out of it)");
+  m.plane_z_m = median(plane);
+  for (int d = 0; d < 3; ++d) m.restitution[d] = ratio[d].empty() ? 1.0 : median(ratio[d]);
+  return m;
 }
 
 std::vector<int> iota(int n) {
@@ -468,6 +638,9 @@ TvaeForecaster TvaeForecaster::train(std::span<const SampledTrajectory> trajecto
   impl->config = config;
   impl->norm = Normalizer::fit(train_set);
   if (config.output == TvaeOutput::kResidual) impl->baseline_accel_mps2 = medianAcceleration(train_set);
+  if (config.output == TvaeOutput::kResidual && config.baseline_bounce) {
+    impl->bounce = medianBounce(train_set, impl->baseline_accel_mps2);
+  }
   torch::manual_seed(options.seed);
   impl->net = std::make_shared<TvaeNet>(config);
 
@@ -599,6 +772,12 @@ Eigen::Vector3d TvaeForecaster::baselineAcceleration_mps2() const {
   return impl_->baseline_accel_mps2;
 }
 
+double TvaeForecaster::baselineBouncePlane_m() const { return impl_->bounce.plane_z_m; }
+
+Eigen::Vector3d TvaeForecaster::baselineBounceRestitution() const {
+  return impl_->bounce.restitution;
+}
+
 Eigen::Vector3d TvaeForecaster::observationStd_m() const {
   torch::NoGradGuard no_grad;
   torch::Tensor s = torch::exp(impl_->net->log_sigma_y);
@@ -646,6 +825,17 @@ void TvaeForecaster::save(const std::string& path) const {
     const Eigen::Vector3d& v = impl_->baseline_accel_mps2;
     a << v.x() << "," << v.y() << "," << v.z();
     fields.emplace_back("baseline_accel_mps2", a.str());
+    fields.emplace_back("baseline_bounce", c.baseline_bounce ? "1" : "0");
+    if (c.baseline_bounce) {
+      const BounceModel& b = impl_->bounce;
+      std::ostringstream z, e;
+      z.precision(17);
+      e.precision(17);
+      z << b.plane_z_m;
+      e << b.restitution.x() << "," << b.restitution.y() << "," << b.restitution.z();
+      fields.emplace_back("bounce_plane_z_m", z.str());
+      fields.emplace_back("bounce_restitution", e.str());
+    }
   }
   detail::writeModelFile(path, "tvae", fields, *impl_->net);
 }
@@ -669,6 +859,9 @@ TvaeForecaster TvaeForecaster::load(const std::string& path) {
       file.fail(e.what());
     }
     c.baseline_fit_steps = file.integer("baseline_fit_steps");
+    // Residual files written before the baseline bounce existed have no such field.
+    c.baseline_bounce =
+        file.fields.count("baseline_bounce") != 0 && file.integer("baseline_bounce") != 0;
   }
   try {
     checkConfig(c);
@@ -676,14 +869,20 @@ TvaeForecaster TvaeForecaster::load(const std::string& path) {
     file.fail(std::string("invalid config in header: ") + e.what());
   }
   impl->norm = Normalizer::read(file);
-  if (c.output == TvaeOutput::kResidual) {
-    std::istringstream in(file.field("baseline_accel_mps2"));
-    Eigen::Vector3d& v = impl->baseline_accel_mps2;
+  auto vector3 = [&](const std::string& key) {
+    std::istringstream in(file.field(key));
+    Eigen::Vector3d v;
     char c1 = 0, c2 = 0;
     in >> v.x() >> c1 >> v.y() >> c2 >> v.z();
     if (!in || c1 != ',' || c2 != ',' || !v.allFinite()) {
-      file.fail("header field 'baseline_accel_mps2' is not three comma-separated numbers");
+      file.fail("header field '" + key + "' is not three comma-separated numbers");
     }
+    return v;
+  };
+  if (c.output == TvaeOutput::kResidual) impl->baseline_accel_mps2 = vector3("baseline_accel_mps2");
+  if (c.baseline_bounce) {
+    impl->bounce.plane_z_m = file.number("bounce_plane_z_m");
+    impl->bounce.restitution = vector3("bounce_restitution");
   }
   impl->net = std::make_shared<TvaeNet>(c);
   detail::loadParameters(file, impl->net.get());

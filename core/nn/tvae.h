@@ -28,6 +28,13 @@
 // p_0, v and t_n are appended to the network input. Training draws the baseline from the
 // (augmented) observed part, as prediction does, so the network learns only what the
 // extrapolation misses: drag differences and the bounce.
+// With `baseline_bounce` the extrapolation also bounces once off a horizontal plane: where it
+// first descends through the plane its velocity becomes e * v (per axis). The plane's height and
+// e are the medians over the training flights of their observed bounces (parabolas fitted either
+// side of each local minimum of z; stored in the model file), so no table or ball constant is
+// given; no bounce is predicted once 3 or more observations lie within 3 cm of the plane or
+// below it (the ball has reached the table, or left it). The contact time is appended to the
+// input.
 //
 // Prediction (4.3.3): one encoder pass on the observations, `num_samples` latent draws decoded in
 // one batch, and the empirical mean and covariance of the decoded trajectories plus Sigma_y.
@@ -64,6 +71,7 @@ struct TvaeConfig {
   bool linear_skip = false;
   TvaeOutput output = TvaeOutput::kAbsolute;  // see the top comment
   int baseline_fit_steps = 30;                // residual output only: newest valid observations fitted
+  bool baseline_bounce = false;               // residual output only: see the top comment
   // Training only (not stored in model files). Weight w of the "prior path" beside the ELBO:
   // the loss is (1 - w) * (-ELBO) + w * (-E_{q(z | y_1:t-1)} log p(y_t:T | y_1:t-1, z)), i.e. the
   // decoder is also trained on latents drawn as at prediction time (the hybrid CVAE objective of
@@ -94,6 +102,10 @@ class TvaeForecaster final : public BallForecaster {
   double negativeElbo(std::span<const SampledTrajectory> trajectories, std::uint64_t seed) const;
   // The residual output's baseline acceleration a (m/s^2, world frame); zero for `absolute`.
   Eigen::Vector3d baselineAcceleration_mps2() const;
+  // The baseline's bounce (baseline_bounce only; else NaN): plane height (m, world z) and the
+  // per-axis velocity ratio e (after / before contact; e.z < 0).
+  double baselineBouncePlane_m() const;
+  Eigen::Vector3d baselineBounceRestitution() const;
   // sqrt(diag Sigma_y) in metres.
   Eigen::Vector3d observationStd_m() const;
 

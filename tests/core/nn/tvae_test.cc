@@ -310,6 +310,103 @@ TEST(TvaeTest, ResidualOutputStartsAtItsBaseline) {
   EXPECT_LT((fc3.mean_WBall_m[0] - p_0 - 0.5 * a * (kDt * kDt)).norm(), 1e-4);
 }
 
+// 60 spin-free gun launches over the net onto the far half of the table (a bounce at frame ~80),
+// 150 frames with 1 cm noise. (testing::makeFlights' launches bounce near the net.)
+testing::FlightData tableBounces() {
+  auto rng = makeRng(21, {});
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::normal_distribution<double> noise(0.0, 0.01);
+  FlightOptions options;
+  options.duration_s = 149 * kDt;
+  options.stop_at_floor = false;
+  testing::FlightData d;
+  for (int i = 0; i < 60; ++i) {
+    BallState s;
+    s.p_W = {0.3 * u(rng), 1.6, 1.0 + 0.05 * u(rng)};
+    s.v_W = {0.3 * u(rng), -5.0 + 0.3 * u(rng), 1.8 + 0.2 * u(rng)};
+    const Flight f = simulateBallFlight(BallParams{}, TableGeometry{}, tableSurface(), s, options);
+    SampledTrajectory clean, seen;
+    for (const auto& sample : f.samples) {
+      clean.p_WBall_m.push_back(sample.state.p_W);
+      seen.p_WBall_m.push_back(sample.state.p_W +
+                               Eigen::Vector3d(noise(rng), noise(rng), noise(rng)));
+    }
+    d.truth.push_back(clean);
+    d.noisy.push_back(seen);
+  }
+  return d;
+}
+
+// An untrained residual model with the baseline bounce estimated from `data`.
+TvaeForecaster untrainedBounceModel(const testing::FlightData& data) {
+  TvaeConfig c = smallConfig();
+  c.horizon_steps = 150;
+  c.output = TvaeOutput::kResidual;
+  c.baseline_bounce = true;
+  NnTrainOptions o = quickOptions(3);
+  o.max_epochs = 1;
+  o.learning_rate = 1e-12;
+  return TvaeForecaster::train(data.noisy, c, o);
+}
+
+TEST(TvaeTest, BaselineBounceIsEstimatedFromTheTrainingFlights) {
+  const testing::FlightData data = tableBounces();
+  const TvaeForecaster m = untrainedBounceModel(data);
+  // The simulator's contact plane is the table top plus the ball radius, 0.78 m; 1 cm allows for
+  // the 1 cm noise on the parabolas fitted either side.
+  EXPECT_NEAR(m.baselineBouncePlane_m(), 0.76 + BallParams{}.radius_m, 0.01);
+  // The simulator's normal restitution is 0.876 (tableSurface), but the estimate is the ratio
+  // under the baseline's constant acceleration, which misses the drag's change of sign at the
+  // contact (~2 m/s^2 on z): 0.81 measured without noise, so [0.7, 0.9]. Friction slows the
+  // ball along the flight (y).
+  const Eigen::Vector3d e = m.baselineBounceRestitution();
+  EXPECT_GT(-e.z(), 0.7);
+  EXPECT_LT(-e.z(), 0.9);
+  EXPECT_GT(e.y(), 0.5);
+  EXPECT_LT(e.y(), 1.0);
+  // Forecast from 30 frames (before the bounce): the untrained model's forecast is its baseline,
+  // which must come back up from the plane instead of falling through it.
+  const auto obs = data.noisy[5].observations(30);
+  auto rng = makeRng(4, {});
+  const BallForecast fc = m.forecast(obs, {30 * kDt, kDt, 120}, 30, rng);
+  double min_z = 1e9;
+  for (const auto& p : fc.mean_WBall_m) min_z = std::min(min_z, p.z());
+  EXPECT_GT(min_z, m.baselineBouncePlane_m() - 0.02);
+  EXPECT_GT(fc.mean_WBall_m.back().z(), min_z + 0.05);
+  // ... and ends near the true flight: 13 cm measured 120 frames ahead (a constant-acceleration
+  // extrapolation of a dragged ball, with the data's median e), so 20 cm; without the bounce
+  // the parabola ends ~1 m below the ball.
+  EXPECT_LT((fc.mean_WBall_m.back() - data.truth[5].p_WBall_m[149]).norm(), 0.20);
+  // The estimate and the option survive a save and load.
+  const std::string path = tempPath("tvae_bounce.model");
+  m.save(path);
+  const TvaeForecaster loaded = TvaeForecaster::load(path);
+  EXPECT_TRUE(loaded.config().baseline_bounce);
+  EXPECT_EQ(loaded.baselineBouncePlane_m(), m.baselineBouncePlane_m());
+  EXPECT_EQ(loaded.baselineBounceRestitution(), m.baselineBounceRestitution());
+  std::remove(path.c_str());
+}
+
+TEST(TvaeTest, BaselineBounceNeedsTheResidualOutputAndABounce) {
+  TvaeConfig c = smallConfig();
+  c.baseline_bounce = true;
+  const auto data = testing::makeFlights(10, 40, 0.01, 22);  // 40 frames: no bounce yet
+  try {
+    TvaeForecaster::train(data.noisy, c, quickOptions());
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), HasSubstr("baseline_bounce needs output residual, got output absolute"));
+  }
+  c.horizon_steps = 40;
+  c.output = TvaeOutput::kResidual;
+  try {
+    TvaeForecaster::train(data.noisy, c, quickOptions());
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), HasSubstr("no bounce found in the training flights"));
+  }
+}
+
 TEST(TvaeTest, ModelFilesRecordTheOutputParameterisation) {
   const TvaeForecaster residual = untrainedResidualModel();
   const std::string path = tempPath("tvae_residual.model");
