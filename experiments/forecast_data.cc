@@ -100,6 +100,7 @@ nn::TvaeConfig readTvaeConfig(const Params& p) {
       p.choice("output", {"absolute", "residual"}, nn::tvaeOutputName(c.output)));
   c.baseline_fit_steps =
       static_cast<int>(p.integer("baseline_fit_steps", c.baseline_fit_steps, 2, 100000));
+  c.baseline_bounce = p.boolean("baseline_bounce", c.baseline_bounce);
   return c;
 }
 
@@ -112,8 +113,8 @@ nn::LstmConfig readLstmConfig(const Params& p) {
   return c;
 }
 
-nn::NnTrainOptions readTrainOptions(const Params& p) {
-  nn::NnTrainOptions o;
+nn::NnTrainOptions readTrainOptions(const Params& p, const nn::NnTrainOptions& defaults) {
+  nn::NnTrainOptions o = defaults;
   o.max_epochs = static_cast<int>(p.integer("max_epochs", o.max_epochs, 1, 1000000));
   o.batch_size = static_cast<int>(p.integer("batch_size", o.batch_size, 1, 100000));
   o.learning_rate = p.number("learning_rate", o.learning_rate, 1e-9, 10.0);

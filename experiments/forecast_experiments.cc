@@ -15,7 +15,8 @@
 //   dataset, models, observed_steps, horizons (fig_4_3), test_flights, samples,
 //   nospin: {flight keys, recorded, floor_z_m, vision: {...}}, spin: {same}, train_flights,
 //   physics: {fit_points, poly_degree, refine_with_physics}, ekf: {accel_noise_m2_s3, init_points},
-//   tvae: {...}, lstm: {...}, training: {...}, tvae_model, lstm_model
+//   tvae: {...}, lstm: {...}, training: {...} (both networks), tvae_training: {...} (the TVAE's,
+//   unset keys as in training), tvae_model, lstm_model
 #include <algorithm>
 #include <cmath>
 #include <optional>
@@ -97,7 +98,7 @@ struct ForecastSetup {
   EkfConfig ekf;
   nn::TvaeConfig tvae;
   nn::LstmConfig lstm;
-  nn::NnTrainOptions training;
+  nn::NnTrainOptions training, tvae_training;
   std::string tvae_model, lstm_model;
 
   static ForecastSetup read(const Params& p) {
@@ -140,6 +141,7 @@ struct ForecastSetup {
     s.tvae = readTvaeConfig(p.section("tvae"));
     s.lstm = readLstmConfig(p.section("lstm"));
     s.training = readTrainOptions(p.section("training"));
+    s.tvae_training = readTrainOptions(p.section("tvae_training"), s.training);
     s.tvae_model = p.has("tvae_model") ? p.path("tvae_model") : "";
     s.lstm_model = p.has("lstm_model") ? p.path("lstm_model") : "";
     return s;
@@ -179,8 +181,8 @@ struct ForecastBench {
                                deriveSeed(seed, {1}));
       }
     }
-    nn::NnTrainOptions options = s.training;
-    options.seed = deriveSeed(seed, {3});
+    nn::NnTrainOptions options = s.training, tvae_options = s.tvae_training;
+    options.seed = tvae_options.seed = deriveSeed(seed, {3});
     for (const std::string& m : s.models) {
       if (m == "physics") models[m] = std::make_shared<PhysicsForecaster>(s.physics);
       if (m == "ekf") models[m] = std::make_shared<EkfForecaster>(s.ekf);
@@ -188,7 +190,7 @@ struct ForecastBench {
         models[m] = !s.tvae_model.empty()
                         ? loadForecasterModel(s.tvae_model)
                         : std::make_shared<nn::TvaeForecaster>(
-                              nn::TvaeForecaster::train(train.observed, s.tvae, options));
+                              nn::TvaeForecaster::train(train.observed, s.tvae, tvae_options));
       }
       if (m == "lstm") {
         models[m] = !s.lstm_model.empty()

@@ -4,6 +4,8 @@
 //                       weights cost the same as trained ones)
 //   BM_TvaePredictResidual/30  the same with the residual output (core/nn/tvae.h: constant-
 //                       velocity fit of the newest 30 observations + 7 more inputs)
+//   BM_TvaePredictConfigured/30  the TVAE of configs/fig_4_3.yaml: residual output with the
+//                       baseline bounce, 2 hidden layers of 512 units
 //   BM_PhysicsPredict   physics fit of 30 observations + mean/cov over 170 future steps
 //   BM_EkfUpdate        one EKF predict + gated update at 180 Hz
 #include <benchmark/benchmark.h>
@@ -23,8 +25,8 @@ SampledTrajectory flight(std::uint64_t seed, double noise_m) {
   auto rng = makeRng(seed, {});
   std::normal_distribution<double> noise(0.0, noise_m);
   BallState s;
-  s.p_W = {0.1, -1.6, 1.0};
-  s.v_W = {-0.2, 4.6, 1.1};
+  s.p_W = {0.1, 1.6, 1.0};  // a gun launch over the net onto the robot's half
+  s.v_W = {-0.2, -5.6, 2.0};
   FlightOptions o;
   o.duration_s = 199 * kDt;
   o.stop_at_floor = false;
@@ -36,11 +38,9 @@ SampledTrajectory flight(std::uint64_t seed, double noise_m) {
   return t;
 }
 
-void tvaePredict(benchmark::State& state, nn::TvaeOutput output) {
+void tvaePredict(benchmark::State& state, const nn::TvaeConfig& c) {
   nn::setTorchThreads(1);
   std::vector<SampledTrajectory> data = {flight(1, 0.01), flight(2, 0.01), flight(3, 0.01)};
-  nn::TvaeConfig c;  // defaults: T = 200, 256 hidden, K = 32
-  c.output = output;
   nn::NnTrainOptions o;
   o.max_epochs = 1;
   o.validation_fraction = 0.34;
@@ -54,12 +54,24 @@ void tvaePredict(benchmark::State& state, nn::TvaeOutput output) {
     benchmark::DoNotOptimize(f.cov_WBall_m2.back());
   }
 }
-void BM_TvaePredict(benchmark::State& state) { tvaePredict(state, nn::TvaeOutput::kAbsolute); }
+// Defaults: T = 200, 256 hidden, K = 32, absolute output.
+void BM_TvaePredict(benchmark::State& state) { tvaePredict(state, nn::TvaeConfig{}); }
 BENCHMARK(BM_TvaePredict)->Arg(30)->Unit(benchmark::kMicrosecond);
 void BM_TvaePredictResidual(benchmark::State& state) {
-  tvaePredict(state, nn::TvaeOutput::kResidual);
+  nn::TvaeConfig c;
+  c.output = nn::TvaeOutput::kResidual;
+  tvaePredict(state, c);
 }
 BENCHMARK(BM_TvaePredictResidual)->Arg(30)->Unit(benchmark::kMicrosecond);
+void BM_TvaePredictConfigured(benchmark::State& state) {
+  nn::TvaeConfig c;
+  c.hidden_units = 512;
+  c.hidden_layers = 2;
+  c.output = nn::TvaeOutput::kResidual;
+  c.baseline_bounce = true;
+  tvaePredict(state, c);
+}
+BENCHMARK(BM_TvaePredictConfigured)->Arg(30)->Unit(benchmark::kMicrosecond);
 
 void BM_PhysicsPredict(benchmark::State& state) {
   const SampledTrajectory t = flight(5, 0.01);

@@ -12,13 +12,16 @@
 namespace ttlab::experiments {
 namespace {
 
-// CI size: 100 training flights, 30 test flights, 10 epochs of small networks. The networks are
-// far from trained at this size (the TVAE's error is tens of cm), so the tests check the
-// orderings that do not depend on training quality; README has the thesis-size results.
+// CI size: 400 training flights, 30 test flights; the configured TVAE (residual output on the
+// bounce-aware baseline) at 128 units and 100 epochs, the LSTM at 16 units and 10 epochs (far
+// from trained: only orderings that do not depend on its quality are checked). README has the
+// thesis-size results.
 const std::vector<std::string> kCiOverrides = {
-    "trials=30", "params.test_flights=30", "params.train_flights=100",
+    "trials=30", "params.test_flights=30", "params.train_flights=400",
     "params.training.max_epochs=10", "params.training.patience=10",
-    "params.lstm.hidden_units=16", "params.tvae.hidden_units=64", "params.tvae.latent_dim=8"};
+    "params.lstm.hidden_units=16", "params.tvae.hidden_units=128", "params.tvae.latent_dim=16",
+    "params.tvae_training.max_epochs=100", "params.tvae_training.patience=100",
+    "params.tvae_training.lr_decay=0.98", "params.training.threads=1"};
 
 RunSummary run(const std::string& config, std::vector<std::string> overrides,
                const std::string& out_dir) {
@@ -60,6 +63,23 @@ TEST_F(Fig43Test, PhysicsIsTheOptimumWithoutSpin) {
   EXPECT_LT(error("nospin", "physics", 150), 5.0);
   for (const char* m : {"ekf", "tvae", "lstm"}) {
     EXPECT_LE(error("nospin", "physics", 150), error("nospin", m, 150)) << m;
+  }
+}
+
+TEST_F(Fig43Test, TvaeIsAboutEqualToPhysicsAtShortHorizonsWithoutSpin) {
+  // Thesis fig. 4.3a: TVAE and physics almost identical in simulation. At CI size the TVAE was
+  // 1.14-1.19x the physics model's error up to 20 frames ahead and 1.5x at 60 (thesis size,
+  // README: 1.1x and 1.7x); 1.5x and 2.5x leave room for the training draw. It is not equal at
+  // long horizons (4x at 150 frames here, 2.6x at thesis size), so that is not asserted.
+  for (int h : {1, 5, 10, 20}) {
+    EXPECT_LT(error("nospin", "tvae", h), 1.5 * error("nospin", "physics", h)) << h;
+  }
+  EXPECT_LT(error("nospin", "tvae", 60), 2.5 * error("nospin", "physics", 60));
+  // Thesis: the recursive LSTM about 3x worse at long horizons. At CI size the LSTM is barely
+  // trained, so this only checks that the TVAE's long horizon is sane; README has the ratio at
+  // thesis size.
+  for (const char* d : {"nospin", "spin"}) {
+    EXPECT_GT(error(d, "lstm", 150), 3.0 * error(d, "tvae", 150)) << d;
   }
 }
 
