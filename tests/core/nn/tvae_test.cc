@@ -316,23 +316,12 @@ testing::FlightData tableBounces() {
   auto rng = makeRng(21, {});
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   std::normal_distribution<double> noise(0.0, 0.01);
-  FlightOptions options;
-  options.duration_s = 149 * kDt;
-  options.stop_at_floor = false;
   testing::FlightData d;
   for (int i = 0; i < 60; ++i) {
     BallState s;
     s.p_W = {0.3 * u(rng), 1.6, 1.0 + 0.05 * u(rng)};
     s.v_W = {0.3 * u(rng), -5.0 + 0.3 * u(rng), 1.8 + 0.2 * u(rng)};
-    const Flight f = simulateBallFlight(BallParams{}, TableGeometry{}, tableSurface(), s, options);
-    SampledTrajectory clean, seen;
-    for (const auto& sample : f.samples) {
-      clean.p_WBall_m.push_back(sample.state.p_W);
-      seen.p_WBall_m.push_back(sample.state.p_W +
-                               Eigen::Vector3d(noise(rng), noise(rng), noise(rng)));
-    }
-    d.truth.push_back(clean);
-    d.noisy.push_back(seen);
+    testing::appendFlight(s, 150, noise, rng, &d);
   }
   return d;
 }
