@@ -323,11 +323,8 @@ const LstmConfig& LstmForecaster::config() const { return impl_->config; }
 
 void LstmForecaster::save(const std::string& path) const {
   const LstmConfig& c = impl_->config;
-  std::ostringstream dt;
-  dt.precision(17);
-  dt << c.dt_s;
   detail::HeaderFields fields = {
-      {"dt_s", dt.str()},
+      {"dt_s", detail::headerNumber(c.dt_s)},
       {"hidden_units", std::to_string(c.hidden_units)},
       {"layers", std::to_string(c.layers)},
       {"train_window_steps", std::to_string(c.train_window_steps)},

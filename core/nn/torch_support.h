@@ -38,6 +38,17 @@ inline std::uint64_t fnv1a64(const std::string& bytes) {
 
 using HeaderFields = std::vector<std::pair<std::string, std::string>>;
 
+// Header values that read back exactly: 17 significant digits; vectors as "x,y,z".
+inline std::string headerNumber(double v) {
+  std::ostringstream out;
+  out.precision(17);
+  out << v;
+  return out.str();
+}
+inline std::string headerVector3(const Eigen::Vector3d& v) {
+  return headerNumber(v.x()) + "," + headerNumber(v.y()) + "," + headerNumber(v.z());
+}
+
 inline void writeModelFile(const std::string& path, const std::string& kind,
                            const HeaderFields& fields, const torch::nn::Module& module) {
   torch::serialize::OutputArchive archive;
@@ -89,6 +100,17 @@ struct ModelFile {
     const double v = number(key);
     if (v != static_cast<int>(v)) fail("header field '" + key + "' is not an integer");
     return static_cast<int>(v);
+  }
+  // A headerVector3 field: three finite comma-separated numbers.
+  Eigen::Vector3d vector3(const std::string& key) const {
+    std::istringstream in(field(key));
+    Eigen::Vector3d v;
+    char c1 = 0, c2 = 0;
+    in >> v.x() >> c1 >> v.y() >> c2 >> v.z();
+    if (!in || c1 != ',' || c2 != ',' || !v.allFinite()) {
+      fail("header field '" + key + "' is not three comma-separated numbers");
+    }
+    return v;
   }
 };
 
@@ -198,34 +220,18 @@ struct Normalizer {
   }
 
   void write(HeaderFields* fields) const {
-    auto put = [&](const std::string& key, const Eigen::Vector3d& v) {
-      std::ostringstream out;
-      out.precision(17);
-      out << v.x() << "," << v.y() << "," << v.z();
-      fields->emplace_back(key, out.str());
-    };
-    put("norm_offset_m", offset_m);
-    put("norm_scale_m", scale_m);
-    put("norm_lo", lo);
-    put("norm_hi", hi);
+    fields->emplace_back("norm_offset_m", headerVector3(offset_m));
+    fields->emplace_back("norm_scale_m", headerVector3(scale_m));
+    fields->emplace_back("norm_lo", headerVector3(lo));
+    fields->emplace_back("norm_hi", headerVector3(hi));
   }
   static Normalizer read(const ModelFile& file) {
-    auto get = [&](const std::string& key) {
-      std::istringstream in(file.field(key));
-      Eigen::Vector3d v;
-      char c1 = 0, c2 = 0;
-      in >> v.x() >> c1 >> v.y() >> c2 >> v.z();
-      if (!in || c1 != ',' || c2 != ',' || !v.allFinite()) {
-        file.fail("header field '" + key + "' is not three comma-separated numbers");
-      }
-      return v;
-    };
     Normalizer z;
-    z.offset_m = get("norm_offset_m");
-    z.scale_m = get("norm_scale_m");
+    z.offset_m = file.vector3("norm_offset_m");
+    z.scale_m = file.vector3("norm_scale_m");
     if ((z.scale_m.array() <= 0).any()) file.fail("norm_scale_m must be positive");
-    z.lo = get("norm_lo");
-    z.hi = get("norm_hi");
+    z.lo = file.vector3("norm_lo");
+    z.hi = file.vector3("norm_hi");
     return z;
   }
 };

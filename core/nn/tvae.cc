@@ -804,12 +804,9 @@ const TvaeConfig& TvaeForecaster::config() const { return impl_->config; }
 
 void TvaeForecaster::save(const std::string& path) const {
   const TvaeConfig& c = impl_->config;
-  std::ostringstream dt;
-  dt.precision(17);
-  dt << c.dt_s;
   detail::HeaderFields fields = {
       {"horizon_steps", std::to_string(c.horizon_steps)},
-      {"dt_s", dt.str()},
+      {"dt_s", detail::headerNumber(c.dt_s)},
       {"hidden_units", std::to_string(c.hidden_units)},
       {"hidden_layers", std::to_string(c.hidden_layers)},
       {"latent_dim", std::to_string(c.latent_dim)},
@@ -820,21 +817,11 @@ void TvaeForecaster::save(const std::string& path) const {
   };
   impl_->norm.write(&fields);
   if (c.output == TvaeOutput::kResidual) {
-    std::ostringstream a;
-    a.precision(17);
-    const Eigen::Vector3d& v = impl_->baseline_accel_mps2;
-    a << v.x() << "," << v.y() << "," << v.z();
-    fields.emplace_back("baseline_accel_mps2", a.str());
+    fields.emplace_back("baseline_accel_mps2", detail::headerVector3(impl_->baseline_accel_mps2));
     fields.emplace_back("baseline_bounce", c.baseline_bounce ? "1" : "0");
     if (c.baseline_bounce) {
-      const BounceModel& b = impl_->bounce;
-      std::ostringstream z, e;
-      z.precision(17);
-      e.precision(17);
-      z << b.plane_z_m;
-      e << b.restitution.x() << "," << b.restitution.y() << "," << b.restitution.z();
-      fields.emplace_back("bounce_plane_z_m", z.str());
-      fields.emplace_back("bounce_restitution", e.str());
+      fields.emplace_back("bounce_plane_z_m", detail::headerNumber(impl_->bounce.plane_z_m));
+      fields.emplace_back("bounce_restitution", detail::headerVector3(impl_->bounce.restitution));
     }
   }
   detail::writeModelFile(path, "tvae", fields, *impl_->net);
@@ -869,20 +856,12 @@ TvaeForecaster TvaeForecaster::load(const std::string& path) {
     file.fail(std::string("invalid config in header: ") + e.what());
   }
   impl->norm = Normalizer::read(file);
-  auto vector3 = [&](const std::string& key) {
-    std::istringstream in(file.field(key));
-    Eigen::Vector3d v;
-    char c1 = 0, c2 = 0;
-    in >> v.x() >> c1 >> v.y() >> c2 >> v.z();
-    if (!in || c1 != ',' || c2 != ',' || !v.allFinite()) {
-      file.fail("header field '" + key + "' is not three comma-separated numbers");
-    }
-    return v;
-  };
-  if (c.output == TvaeOutput::kResidual) impl->baseline_accel_mps2 = vector3("baseline_accel_mps2");
+  if (c.output == TvaeOutput::kResidual) {
+    impl->baseline_accel_mps2 = file.vector3("baseline_accel_mps2");
+  }
   if (c.baseline_bounce) {
     impl->bounce.plane_z_m = file.number("bounce_plane_z_m");
-    impl->bounce.restitution = vector3("bounce_restitution");
+    impl->bounce.restitution = file.vector3("bounce_restitution");
   }
   impl->net = std::make_shared<TvaeNet>(c);
   detail::loadParameters(file, impl->net.get());
