@@ -38,6 +38,10 @@ struct NnTrainOptions {
   // outlier_prob.
   double missing_prob = 0.1;
   double outlier_prob = 0.02;
+  // > 0: every training trajectory first loses the observations that withoutOutliers
+  // (core/trajectory_cleaning.h) cannot confirm within this distance (m), so vision's gross
+  // outliers are not learned as targets. 0 (the thesis): every report is a target.
+  double clean_outliers_m = 0.0;
   std::function<void(const EpochReport&)> on_epoch;                 // optional
   std::function<void(int epoch, int batch, int batches)> on_batch;  // optional progress
 };

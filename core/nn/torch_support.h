@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "core/ball_forecaster.h"
+#include "core/trajectory_cleaning.h"
 
 namespace ttlab::nn::detail {
 
@@ -258,6 +259,19 @@ inline torch::Tensor normalTensor(std::vector<std::int64_t> shape, std::mt19937_
 }
 
 // Seeded split of [0, n) into (train, validation) index lists.
+// The training trajectories cleaned as NnTrainOptions::clean_outliers_m says; empty when it is 0
+// (train on `data` as it is).
+inline std::vector<SampledTrajectory> cleanedTrainingSet(std::span<const SampledTrajectory> data,
+                                                         double clean_outliers_m) {
+  std::vector<SampledTrajectory> out;
+  if (clean_outliers_m <= 0.0) return out;
+  TrajectoryCleaningOptions options;
+  options.max_residual_m = clean_outliers_m;
+  out.reserve(data.size());
+  for (const SampledTrajectory& t : data) out.push_back(withoutOutliers(t, options));
+  return out;
+}
+
 inline std::pair<std::vector<int>, std::vector<int>> splitIndices(int n, double validation_fraction,
                                                                   std::mt19937_64& rng) {
   std::vector<int> idx(n);
