@@ -41,10 +41,36 @@ struct BounceModel {
   Eigen::Vector3d restitution = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
 };
 
+// The baseline's flight model a(v) = g e_z - k |v| v (baseline_drag), fitted to the training
+// flights (tvae.h).
+struct DragModel {
+  double gravity_mps2 = std::numeric_limits<double>::quiet_NaN();
+  double drag_per_m = std::numeric_limits<double>::quiet_NaN();
+
+  Eigen::Vector3d accel(const Eigen::Vector3d& v) const {
+    return Eigen::Vector3d(0, 0, gravity_mps2) - drag_per_m * v.norm() * v;
+  }
+  // da/dt along the flight, for the acceleration a = accel(v).
+  Eigen::Vector3d jerk(const Eigen::Vector3d& v, const Eigen::Vector3d& a) const {
+    const double speed = v.norm();
+    if (speed <= 0) return Eigen::Vector3d::Zero();
+    return -drag_per_m * (speed * a + (v.dot(a) / speed) * v);
+  }
+  // One classical Runge-Kutta step of h seconds.
+  void step(double h, Eigen::Vector3d* p, Eigen::Vector3d* v) const {
+    const Eigen::Vector3d v1 = *v, a1 = accel(v1);
+    const Eigen::Vector3d v2 = v1 + 0.5 * h * a1, a2 = accel(v2);
+    const Eigen::Vector3d v3 = v1 + 0.5 * h * a2, a3 = accel(v3);
+    const Eigen::Vector3d v4 = v1 + h * a3, a4 = accel(v4);
+    *p += h / 6 * (v1 + 2 * v2 + 2 * v3 + v4);
+    *v += h / 6 * (a1 + 2 * a2 + 2 * a3 + a4);
+  }
+};
+
 // The residual output's baseline in normalised units, b_k = c0 + c1 tau + c2 tau^2 with
 // tau = (k - anchor) / T and c2 the data's median acceleration (fixed, not fitted), plus
-// dv (tau - tau_b) after a predicted bounce at tau_b; and the gain g_k of the network's
-// correction: y-hat_k = b_k + g_k r_k.
+// dv (tau - tau_b) after a predicted bounce at tau_b, or (baseline_drag) the integrated flight
+// `path` from the anchor on; and the gain g_k of the network's correction: y-hat_k = b_k + g_k r_k.
 struct Baseline {
   Eigen::Vector3d c0 = Eigen::Vector3d::Zero();
   Eigen::Vector3d c1 = Eigen::Vector3d::Zero();
@@ -54,8 +80,10 @@ struct Baseline {
   bool bounces = false;
   double tau_b = 0.0;
   Eigen::Vector3d dv = Eigen::Vector3d::Zero();
+  std::vector<Eigen::Vector3d> path;  // baseline_drag: steps anchor, anchor + 1, ..., T - 1
 
   Eigen::Vector3d at(int k, int T) const {
+    if (!path.empty() && k >= anchor) return path[k - anchor];
     const double tau = static_cast<double>(k - anchor) / T;
     Eigen::Vector3d b = c0 + tau * c1 + (tau * tau) * c2;
     if (bounces && tau > tau_b) b += (tau - tau_b) * dv;
@@ -90,15 +118,20 @@ struct TimedPoint {
   Eigen::Vector3d p_m;
 };
 
+// True once the observations have reached the bounce plane (no bounce is predicted then).
+bool bounceReached(std::span<const TimedPoint> all, const BounceModel& bounce) {
+  int reached = 0;
+  for (const TimedPoint& p : all) reached += p.p_m.z() < bounce.plane_z_m + kBounceReached_m;
+  return reached >= kBounceReachedPoints;
+}
+
 // The first descending crossing (tau > 0) of the baseline z(tau) = c0 + c1 tau + h tau^2
 // (metres) through the bounce plane, and the velocity change there; none if the observations
 // have already reached the plane.
 void addBounce(std::span<const TimedPoint> all, const Eigen::Vector3d& c0_m,
                const Eigen::Vector3d& c1_m, const Eigen::Vector3d& h_m, const Normalizer& norm,
                const BounceModel& bounce, Baseline* b) {
-  int reached = 0;
-  for (const TimedPoint& p : all) reached += p.p_m.z() < bounce.plane_z_m + kBounceReached_m;
-  if (reached >= kBounceReachedPoints || c0_m.z() <= bounce.plane_z_m) return;
+  if (bounceReached(all, bounce) || c0_m.z() <= bounce.plane_z_m) return;
   // h tau^2 + c1 tau + (c0 - plane) = 0; with h < 0 (gravity) and c0 above the plane exactly one
   // root is positive, and z descends there.
   const double qa = h_m.z(), qb = c1_m.z(), qc = c0_m.z() - bounce.plane_z_m;
@@ -124,34 +157,55 @@ void addBounce(std::span<const TimedPoint> all, const Eigen::Vector3d& c0_m,
               .cwiseQuotient(norm.scale_m);
 }
 
-// Least-squares line (on top of the fixed quadratic term half_accel_m tau^2, metres) of the newest
-// `fit_steps` points (oldest first), with
-// the worst point dropped while it is more than kBaselineOutlier_m off (at most a third of them).
-// With fewer than kBaselineLinePoints points the slope of a few noisy (or outlying) points would
-// extrapolate wildly: their mean instead. No points: the zero baseline (the data's mean).
-// `bounce` (may be null) adds the predicted bounce.
-Baseline fitBaseline(std::span<const TimedPoint> all, int fit_steps, int T,
-                     const Eigen::Vector3d& half_accel_m, const Normalizer& norm,
-                     const BounceModel* bounce) {
-  Baseline b;
-  if (all.empty()) return b;
-  b.fitted = true;
-  b.c2 = half_accel_m.cwiseQuotient(norm.scale_m);
-  const std::span<const TimedPoint> pts =
-      all.size() > static_cast<std::size_t>(fit_steps) ? all.last(fit_steps) : all;
+// The baseline_drag flight from p0_m, v0_mps at the anchor to step T - 1 (grid step dt_s), with
+// the bounce (`bounce` may be null) at the first crossing of the plane during the integration.
+void addDragFlight(std::span<const TimedPoint> all, const Eigen::Vector3d& p0_m,
+                   const Eigen::Vector3d& v0_mps, int T, double dt_s, const DragModel& drag,
+                   const Normalizer& norm, const BounceModel* bounce, Baseline* b) {
+  bool may_bounce =
+      bounce != nullptr && !bounceReached(all, *bounce) && p0_m.z() > bounce->plane_z_m;
+  b->path.resize(T - b->anchor);
+  Eigen::Vector3d p = p0_m, v = v0_mps;
+  b->path[0] = norm.toNet(p);
+  for (int k = 1; k < T - b->anchor; ++k) {
+    Eigen::Vector3d p1 = p, v1 = v;
+    drag.step(dt_s, &p1, &v1);
+    if (may_bounce && p1.z() <= bounce->plane_z_m) {
+      // p is above the plane (else the crossing would have come earlier): 0 <= f < 1.
+      const double f = (p.z() - bounce->plane_z_m) / (p.z() - p1.z());
+      drag.step(f * dt_s, &p, &v);
+      v = v.cwiseProduct(bounce->restitution);
+      drag.step((1 - f) * dt_s, &p, &v);
+      b->bounces = true;
+      b->tau_b = (k - 1 + f) / T;
+      may_bounce = false;
+    } else {
+      p = p1;
+      v = v1;
+    }
+    b->path[k] = norm.toNet(p);
+  }
+}
+
+// Least-squares line c0 + c1 tau (metres; tau = (step - anchor) / T) on top of the fixed terms
+// h tau^2 + j tau^3 (metres) of the newest `pts` (oldest first), with the worst point dropped
+// while it is more than kBaselineOutlier_m off (at most a third of them). With fewer than
+// kBaselineLinePoints points the slope of a few noisy (or outlying) points would extrapolate
+// wildly: their mean instead.
+void fitNewestLine(std::span<const TimedPoint> pts, int anchor, int T, const Eigen::Vector3d& h_m,
+                   const Eigen::Vector3d& j_m, Eigen::Vector3d* c0_m, Eigen::Vector3d* c1_m) {
   const int n = static_cast<int>(pts.size());
-  b.anchor = pts.back().step;
+  auto fixed = [&](double tau) -> Eigen::Vector3d { return (tau * tau) * (h_m + tau * j_m); };
   std::vector<char> used(n, 1);
   int n_used = n;
-  Eigen::Vector3d c0_m = Eigen::Vector3d::Zero(), c1_m = Eigen::Vector3d::Zero();
   for (int removed = 0;; ++removed) {
     const int deg = n_used >= kBaselineLinePoints ? 1 : 0;
     double s0 = 0, s1 = 0, s2 = 0;
     Eigen::Vector3d y0 = Eigen::Vector3d::Zero(), y1 = Eigen::Vector3d::Zero();
     for (int i = 0; i < n; ++i) {
       if (!used[i]) continue;
-      const double tau = static_cast<double>(pts[i].step - b.anchor) / T;
-      const Eigen::Vector3d p = pts[i].p_m - (tau * tau) * half_accel_m;
+      const double tau = static_cast<double>(pts[i].step - anchor) / T;
+      const Eigen::Vector3d p = pts[i].p_m - fixed(tau);
       s0 += 1;
       s1 += tau;
       s2 += tau * tau;
@@ -160,19 +214,19 @@ Baseline fitBaseline(std::span<const TimedPoint> all, int fit_steps, int T,
     }
     const double det = s0 * s2 - s1 * s1;
     if (deg >= 1 && det > 1e-12 * s0 * s2) {
-      c1_m = (s0 * y1 - s1 * y0) / det;
-      c0_m = (y0 - s1 * c1_m) / s0;
+      *c1_m = (s0 * y1 - s1 * y0) / det;
+      *c0_m = (y0 - s1 * *c1_m) / s0;
     } else {
-      c1_m.setZero();
-      c0_m = y0 / s0;
+      c1_m->setZero();
+      *c0_m = y0 / s0;
     }
     if (n_used <= deg + 2 || 3 * (removed + 1) > n) break;
     int worst = -1;
     double worst_m = kBaselineOutlier_m;
     for (int i = 0; i < n; ++i) {
       if (!used[i]) continue;
-      const double tau = static_cast<double>(pts[i].step - b.anchor) / T;
-      const double r = (pts[i].p_m - c0_m - tau * c1_m - (tau * tau) * half_accel_m).norm();
+      const double tau = static_cast<double>(pts[i].step - anchor) / T;
+      const double r = (pts[i].p_m - *c0_m - tau * *c1_m - fixed(tau)).norm();
       if (r > worst_m) {
         worst_m = r;
         worst = i;
@@ -182,10 +236,48 @@ Baseline fitBaseline(std::span<const TimedPoint> all, int fit_steps, int T,
     used[worst] = 0;
     --n_used;
   }
+}
+
+// The residual output's baseline (tvae.h) from the newest `fit_steps` of `all` (oldest first):
+// the line of fitNewestLine on the fixed quadratic term half_accel_m tau^2 (metres) or, with
+// `drag` (may be null), on the drag flight's terms and then the integrated flight. No points: the
+// zero baseline (the data's mean). `bounce` (may be null) adds the predicted bounce.
+Baseline fitBaseline(std::span<const TimedPoint> all, int fit_steps, int T, double dt_s,
+                     const Eigen::Vector3d& half_accel_m, const Normalizer& norm,
+                     const BounceModel* bounce, const DragModel* drag) {
+  Baseline b;
+  if (all.empty()) return b;
+  b.fitted = true;
+  const std::span<const TimedPoint> pts =
+      all.size() > static_cast<std::size_t>(fit_steps) ? all.last(fit_steps) : all;
+  b.anchor = pts.back().step;
+  const double span_s = T * dt_s;
+  auto clampedSlope = [&](const Eigen::Vector3d& c1_m) -> Eigen::Vector3d {
+    return c1_m.cwiseQuotient(norm.scale_m)
+        .cwiseMax(-kBaselineMaxChange)
+        .cwiseMin(kBaselineMaxChange)
+        .cwiseProduct(norm.scale_m);
+  };
+  Eigen::Vector3d h_m = half_accel_m, j_m = Eigen::Vector3d::Zero(), c0_m, c1_m;
+  fitNewestLine(pts, b.anchor, T, h_m, j_m, &c0_m, &c1_m);
+  if (drag != nullptr) {
+    for (int refit = 0; refit < 2; ++refit) {
+      const Eigen::Vector3d v = clampedSlope(c1_m) / span_s;
+      const Eigen::Vector3d a = drag->accel(v);
+      h_m = 0.5 * span_s * span_s * a;
+      j_m = drag->jerk(v, a) * (span_s * span_s * span_s / 6);
+      fitNewestLine(pts, b.anchor, T, h_m, j_m, &c0_m, &c1_m);
+    }
+  }
+  c1_m = clampedSlope(c1_m);
   b.c0 = norm.toNet(c0_m);
-  b.c1 = c1_m.cwiseQuotient(norm.scale_m).cwiseMax(-kBaselineMaxChange).cwiseMin(kBaselineMaxChange);
-  if (bounce != nullptr) addBounce(all, c0_m, b.c1.cwiseProduct(norm.scale_m), half_accel_m,
-                                   norm, *bounce, &b);
+  b.c1 = c1_m.cwiseQuotient(norm.scale_m);
+  b.c2 = h_m.cwiseQuotient(norm.scale_m);
+  if (drag != nullptr) {
+    addDragFlight(all, c0_m, c1_m / span_s, T, dt_s, *drag, norm, bounce, &b);
+  } else if (bounce != nullptr) {
+    addBounce(all, c0_m, c1_m, half_accel_m, norm, *bounce, &b);
+  }
   return b;
 }
 
@@ -281,6 +373,12 @@ struct TvaeForecaster::Impl {
   }
   BounceModel bounce;  // baseline_bounce only
   const BounceModel* baselineBounce() const { return config.baseline_bounce ? &bounce : nullptr; }
+  DragModel drag;  // baseline_drag only
+  const DragModel* baselineDrag() const { return config.baseline_drag ? &drag : nullptr; }
+  Baseline baselineOf(std::span<const TimedPoint> pts) const {
+    return fitBaseline(pts, config.baseline_fit_steps, config.horizon_steps, config.dt_s,
+                       halfAccel_m(), norm, baselineBounce(), baselineDrag());
+  }
   std::shared_ptr<TvaeNet> net;
 
   Batch makeBatch(std::span<const SampledTrajectory> data, std::span<const int> indices,
@@ -341,10 +439,8 @@ struct TvaeForecaster::Impl {
         }
       }
       if (residual) {
-        fitBaseline(pts_full, config.baseline_fit_steps, T, halfAccel_m(), norm, baselineBounce())
-            .writeFeatures(fi, T, config.baseline_bounce);
-        const Baseline base = fitBaseline(pts_part, config.baseline_fit_steps, T, halfAccel_m(),
-                                          norm, baselineBounce());
+        baselineOf(pts_full).writeFeatures(fi, T, config.baseline_bounce);
+        const Baseline base = baselineOf(pts_part);
         base.writeFeatures(pi, T, config.baseline_bounce);
         float* bi = b.baseline.data_ptr<float>() + i * T * 3;
         float* gi = b.gain.data_ptr<float>() + i * T * 3;
@@ -409,8 +505,7 @@ struct TvaeForecaster::Impl {
     // Observations need not be time-ordered; the fit takes the newest ones.
     std::stable_sort(pts.begin(), pts.end(),
                      [](const TimedPoint& a, const TimedPoint& b) { return a.step < b.step; });
-    const Baseline base =
-        fitBaseline(pts, config.baseline_fit_steps, T, halfAccel_m(), norm, baselineBounce());
+    const Baseline base = baselineOf(pts);
     base.writeFeatures(xm, T, config.baseline_bounce);
     return base;
   }
@@ -442,6 +537,8 @@ void checkConfig(const TvaeConfig& c) {
               "prior_path_weight = ", c.prior_path_weight, ", expected in [0, 1]");
   TTLAB_CHECK(!c.baseline_bounce || c.output == TvaeOutput::kResidual, where,
               "baseline_bounce needs output residual, got output ", tvaeOutputName(c.output));
+  TTLAB_CHECK(!c.baseline_drag || c.output == TvaeOutput::kResidual, where,
+              "baseline_drag needs output residual, got output ", tvaeOutputName(c.output));
 }
 
 // Least-squares parabola p(t) = C^T (1, t, t^2) through (t_i, p_i); false unless every residual
@@ -488,16 +585,18 @@ double median(std::vector<double>& v) {
   return v[v.size() / 2];
 }
 
-// Median over the training flights of the acceleration of least-squares parabolas fitted to
-// consecutive 30-step blocks (>= 20 valid points, every residual < kBaselineOutlier_m, so
-// bounces and outliers are left out); zero if no block qualifies. Gravity plus typical drag.
-Eigen::Vector3d medianAcceleration(std::span<const SampledTrajectory> data) {
+// Calls visit(v, a) with the velocity (at the middle) and the acceleration of the least-squares
+// parabola of each consecutive 30-step block of the training flights that has >= 20 valid
+// points, every residual < kBaselineOutlier_m (so bounces and outliers are left out).
+template <typename Visit>
+void forEachParabolaBlock(std::span<const SampledTrajectory> data, Visit visit) {
   constexpr int kBlock = 30;
-  std::vector<double> ax, ay, az;
+  std::vector<double> t;
+  std::vector<Eigen::Vector3d> p;
   for (const auto& traj : data) {
     for (int s = 0; s + kBlock <= traj.size(); s += kBlock) {
-      std::vector<double> t;
-      std::vector<Eigen::Vector3d> p;
+      t.clear();
+      p.clear();
       for (int k = s; k < s + kBlock; ++k) {
         if (!traj.p_WBall_m[k].allFinite()) continue;
         t.push_back((k - s - 0.5 * (kBlock - 1)) * traj.dt_s);
@@ -505,13 +604,66 @@ Eigen::Vector3d medianAcceleration(std::span<const SampledTrajectory> data) {
       }
       Eigen::Matrix3d C;
       if (t.size() < 20 || !fitParabola(t, p, kBaselineOutlier_m, &C)) continue;
-      ax.push_back(2 * C(2, 0));
-      ay.push_back(2 * C(2, 1));
-      az.push_back(2 * C(2, 2));
+      visit(Eigen::Vector3d(C.row(1).transpose()), Eigen::Vector3d(2 * C.row(2).transpose()));
     }
   }
-  if (ax.empty()) return Eigen::Vector3d::Zero();
-  return {median(ax), median(ay), median(az)};
+}
+
+// Median over the parabola blocks' accelerations (gravity plus typical drag); zero if no block
+// qualifies.
+Eigen::Vector3d medianAcceleration(std::span<const SampledTrajectory> data) {
+  std::vector<double> a[3];
+  forEachParabolaBlock(data, [&](const Eigen::Vector3d&, const Eigen::Vector3d& acc) {
+    for (int d = 0; d < 3; ++d) a[d].push_back(acc[d]);
+  });
+  if (a[0].empty()) return Eigen::Vector3d::Zero();
+  return {median(a[0]), median(a[1]), median(a[2])};
+}
+
+// The baseline_drag flight model: least squares of a = g e_z - k |v| v over the parabola blocks'
+// (v, a), all three axes, in the unknowns (g, k), refitted twice without the blocks whose misfit
+// is over 3 times the median: a 30-frame parabola across a bounce can stay within the blocks'
+// 10 cm and its acceleration is then far off (these moved plain least squares from g = -9.6 to
+// -6.2 m/s^2 on the simulated flights).
+DragModel fitDrag(std::span<const SampledTrajectory> data) {
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> blocks;
+  forEachParabolaBlock(data, [&](const Eigen::Vector3d& v, const Eigen::Vector3d& a) {
+    blocks.emplace_back(v, a);
+  });
+  const char* where = "TvaeForecaster::train";
+  TTLAB_CHECK(blocks.size() >= 2, where, "baseline_drag: ", blocks.size(),
+              " 30-frame stretches of flight without bounce or outlier in the training data, "
+              "expected at least 2");
+  DragModel m;
+  std::vector<double> misfit(blocks.size(), 0.0);
+  double max_misfit = std::numeric_limits<double>::infinity();
+  for (int pass = 0; pass < 3; ++pass) {
+    Eigen::Matrix2d AtA = Eigen::Matrix2d::Zero();
+    Eigen::Vector2d Atb = Eigen::Vector2d::Zero();
+    for (std::size_t i = 0; i < blocks.size(); ++i) {
+      if (misfit[i] > max_misfit) continue;
+      const auto& [v, a] = blocks[i];
+      const Eigen::Vector3d q = -v.norm() * v;  // the k column
+      for (int d = 0; d < 3; ++d) {
+        const Eigen::Vector2d row(d == 2 ? 1.0 : 0.0, q[d]);
+        AtA += row * row.transpose();
+        Atb += row * a[d];
+      }
+    }
+    const Eigen::LDLT<Eigen::Matrix2d> ldlt(AtA);
+    TTLAB_CHECK(ldlt.info() == Eigen::Success && ldlt.isPositive() &&
+                    AtA(0, 0) * AtA(1, 1) - AtA(0, 1) * AtA(1, 0) > 1e-12 * AtA(0, 0) * AtA(1, 1),
+                where, "baseline_drag: the training flights' speeds do not determine the drag");
+    const Eigen::Vector2d x = ldlt.solve(Atb);
+    m.gravity_mps2 = x[0];
+    m.drag_per_m = x[1];
+    for (std::size_t i = 0; i < blocks.size(); ++i) {
+      misfit[i] = (blocks[i].second - m.accel(blocks[i].first)).norm();
+    }
+    std::vector<double> sorted = misfit;
+    max_misfit = 3.0 * median(sorted);
+  }
+  return m;
 }
 
 // The baseline bounce (tvae.h): medians over the training flights of the plane height and the
@@ -624,6 +776,11 @@ TvaeForecaster TvaeForecaster::train(std::span<const SampledTrajectory> trajecto
               ", expected learning_rate > 0 and 0 < lr_decay <= 1");
   TTLAB_CHECK(options.validation_fraction > 0 && options.validation_fraction < 1, where,
               "validation_fraction = ", options.validation_fraction, ", expected in (0, 1)");
+  TTLAB_CHECK(options.clean_outliers_m >= 0, where, "clean_outliers_m = ",
+              options.clean_outliers_m, ", expected >= 0 (0 = off)");
+  const std::vector<SampledTrajectory> cleaned =
+      detail::cleanedTrainingSet(trajectories, options.clean_outliers_m);
+  if (!cleaned.empty()) trajectories = cleaned;
   const auto t_start = std::chrono::steady_clock::now();
   setTorchThreads(options.threads);
 
@@ -640,6 +797,9 @@ TvaeForecaster TvaeForecaster::train(std::span<const SampledTrajectory> trajecto
   if (config.output == TvaeOutput::kResidual) impl->baseline_accel_mps2 = medianAcceleration(train_set);
   if (config.output == TvaeOutput::kResidual && config.baseline_bounce) {
     impl->bounce = medianBounce(train_set, impl->baseline_accel_mps2);
+  }
+  if (config.output == TvaeOutput::kResidual && config.baseline_drag) {
+    impl->drag = fitDrag(train_set);
   }
   torch::manual_seed(options.seed);
   impl->net = std::make_shared<TvaeNet>(config);
@@ -778,6 +938,10 @@ Eigen::Vector3d TvaeForecaster::baselineBounceRestitution() const {
   return impl_->bounce.restitution;
 }
 
+double TvaeForecaster::baselineGravity_mps2() const { return impl_->drag.gravity_mps2; }
+
+double TvaeForecaster::baselineDrag_per_m() const { return impl_->drag.drag_per_m; }
+
 Eigen::Vector3d TvaeForecaster::observationStd_m() const {
   torch::NoGradGuard no_grad;
   torch::Tensor s = torch::exp(impl_->net->log_sigma_y);
@@ -823,6 +987,11 @@ void TvaeForecaster::save(const std::string& path) const {
       fields.emplace_back("bounce_plane_z_m", detail::headerNumber(impl_->bounce.plane_z_m));
       fields.emplace_back("bounce_restitution", detail::headerVector3(impl_->bounce.restitution));
     }
+    fields.emplace_back("baseline_drag", c.baseline_drag ? "1" : "0");
+    if (c.baseline_drag) {
+      fields.emplace_back("drag_gravity_mps2", detail::headerNumber(impl_->drag.gravity_mps2));
+      fields.emplace_back("drag_per_m", detail::headerNumber(impl_->drag.drag_per_m));
+    }
   }
   detail::writeModelFile(path, "tvae", fields, *impl_->net);
 }
@@ -849,6 +1018,8 @@ TvaeForecaster TvaeForecaster::load(const std::string& path) {
     // Residual files written before the baseline bounce existed have no such field.
     c.baseline_bounce =
         file.fields.count("baseline_bounce") != 0 && file.integer("baseline_bounce") != 0;
+    c.baseline_drag =
+        file.fields.count("baseline_drag") != 0 && file.integer("baseline_drag") != 0;
   }
   try {
     checkConfig(c);
@@ -862,6 +1033,10 @@ TvaeForecaster TvaeForecaster::load(const std::string& path) {
   if (c.baseline_bounce) {
     impl->bounce.plane_z_m = file.number("bounce_plane_z_m");
     impl->bounce.restitution = file.vector3("bounce_restitution");
+  }
+  if (c.baseline_drag) {
+    impl->drag.gravity_mps2 = file.number("drag_gravity_mps2");
+    impl->drag.drag_per_m = file.number("drag_per_m");
   }
   impl->net = std::make_shared<TvaeNet>(c);
   detail::loadParameters(file, impl->net.get());

@@ -35,6 +35,14 @@
 // given; no bounce is predicted once 3 or more observations lie within 3 cm of the plane or
 // below it (the ball has reached the table, or left it). The contact time is appended to the
 // input.
+// With `baseline_drag` the extrapolation is a flight under gravity and quadratic air drag,
+//   dv/dt = a(v) = g e_z - k |v| v,
+// integrated (RK4, one step per grid step) from p_0, v at t_n instead of the parabola; g and k
+// are the least-squares fit of a(v) to the velocities and accelerations of the same 30-frame
+// parabolas (stored in the model file; the world's z axis is up, models/README.md). p_0 and v are
+// fitted with the fixed terms a(v) t^2 / 2 + a'(v) t^3 / 6 of the drag flight, refitted twice
+// with a(v) at the newest estimate (a parabola's velocity at t_n is off by ~5 cm/s, 4 cm after
+// 0.8 s). The bounce, if on, applies e at the plane crossing found during the integration.
 //
 // Prediction (4.3.3): one encoder pass on the observations, `num_samples` latent draws decoded in
 // one batch, and the empirical mean and covariance of the decoded trajectories plus Sigma_y.
@@ -72,6 +80,7 @@ struct TvaeConfig {
   TvaeOutput output = TvaeOutput::kAbsolute;  // see the top comment
   int baseline_fit_steps = 30;                // residual output only: newest valid observations fitted
   bool baseline_bounce = false;               // residual output only: see the top comment
+  bool baseline_drag = false;                 // residual output only: see the top comment
   // Training only (not stored in model files). Weight w of the "prior path" beside the ELBO:
   // the loss is (1 - w) * (-ELBO) + w * (-E_{q(z | y_1:t-1)} log p(y_t:T | y_1:t-1, z)), i.e. the
   // decoder is also trained on latents drawn as at prediction time (the hybrid CVAE objective of
@@ -106,6 +115,10 @@ class TvaeForecaster final : public BallForecaster {
   // per-axis velocity ratio e (after / before contact; e.z < 0).
   double baselineBouncePlane_m() const;
   Eigen::Vector3d baselineBounceRestitution() const;
+  // The baseline's flight model (baseline_drag only; else NaN): g (m/s^2, signed, world z) and
+  // the drag factor k (1/m) of a(v) = g e_z - k |v| v.
+  double baselineGravity_mps2() const;
+  double baselineDrag_per_m() const;
   // sqrt(diag Sigma_y) in metres.
   Eigen::Vector3d observationStd_m() const;
 

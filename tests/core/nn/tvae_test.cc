@@ -376,6 +376,61 @@ TEST(TvaeTest, BaselineBounceIsEstimatedFromTheTrainingFlights) {
   std::remove(path.c_str());
 }
 
+TEST(TvaeTest, BaselineDragIsFittedFromTheTrainingFlights) {
+  const testing::FlightData data = tableBounces();
+  const TvaeForecaster parabola = untrainedBounceModel(data);
+  TvaeConfig c = parabola.config();
+  c.baseline_drag = true;
+  NnTrainOptions o = quickOptions(3);
+  o.max_epochs = 1;
+  o.learning_rate = 1e-12;
+  const TvaeForecaster m = TvaeForecaster::train(data.noisy, c, o);
+  // The simulator's g and k = rho C_d A / (2 m) (0.132 / m). The fit sees 1 cm noise and, after
+  // the bounce, the Magnus lift of the spin the contact gives the ball, which it does not model:
+  // measured 1.1% off on g and 2.4% on k, so 3% and 5%.
+  const BallParams ball;
+  const double k = ball.air_density_kg_m3 * ball.drag_coefficient * ball.areaM2() /
+                   (2 * ball.mass_kg);
+  EXPECT_NEAR(m.baselineGravity_mps2(), ball.gravity_W.z(), 0.03 * 9.81);
+  EXPECT_NEAR(m.baselineDrag_per_m(), k, 0.05 * k);
+  // From 30 noise-free frames the untrained models forecast their baselines. Before the bounce
+  // (frame ~80) the drag flight follows the true one (5 mm measured 40 frames ahead, from the
+  // fit's g and k; so 1 cm), and the parabola under the median acceleration does not (2.9 cm).
+  auto rng = makeRng(4, {});
+  double drag_m = 0, parabola_m = 0;
+  for (int i = 0; i < 10; ++i) {
+    const auto obs = data.truth[i].observations(30);
+    const ForecastGrid grid{30 * kDt, kDt, 40};
+    const Eigen::Vector3d truth = data.truth[i].p_WBall_m[69];
+    drag_m += (m.forecast(obs, grid, 30, rng).mean_WBall_m.back() - truth).norm() / 10;
+    parabola_m += (parabola.forecast(obs, grid, 30, rng).mean_WBall_m.back() - truth).norm() / 10;
+  }
+  EXPECT_LT(drag_m, 0.01);
+  EXPECT_LT(3 * drag_m, parabola_m);
+  // The fit and the option survive a save and load.
+  const std::string path = tempPath("tvae_drag.model");
+  m.save(path);
+  const TvaeForecaster loaded = TvaeForecaster::load(path);
+  EXPECT_TRUE(loaded.config().baseline_drag);
+  EXPECT_EQ(loaded.baselineGravity_mps2(), m.baselineGravity_mps2());
+  EXPECT_EQ(loaded.baselineDrag_per_m(), m.baselineDrag_per_m());
+  std::remove(path.c_str());
+  // Without the option there is no flight model.
+  EXPECT_TRUE(std::isnan(parabola.baselineDrag_per_m()));
+}
+
+TEST(TvaeTest, BaselineDragNeedsTheResidualOutput) {
+  TvaeConfig c = smallConfig();
+  c.baseline_drag = true;
+  const auto data = testing::makeFlights(10, 40, 0.01, 22);
+  try {
+    TvaeForecaster::train(data.noisy, c, quickOptions());
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), HasSubstr("baseline_drag needs output residual, got output absolute"));
+  }
+}
+
 TEST(TvaeTest, BaselineBounceNeedsTheResidualOutputAndABounce) {
   TvaeConfig c = smallConfig();
   c.baseline_bounce = true;
