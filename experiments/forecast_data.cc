@@ -83,6 +83,7 @@ FlightDataSet simulateFlights(const FlightDataConfig& c, std::uint64_t seed) {
     }
     d.truth.push_back(std::move(truth));
     d.observed.push_back(std::move(seen));
+    d.hit_net.push_back(f.hit_net);
   }
   return d;
 }
@@ -101,6 +102,7 @@ nn::TvaeConfig readTvaeConfig(const Params& p) {
   c.baseline_fit_steps =
       static_cast<int>(p.integer("baseline_fit_steps", c.baseline_fit_steps, 2, 100000));
   c.baseline_bounce = p.boolean("baseline_bounce", c.baseline_bounce);
+  c.baseline_drag = p.boolean("baseline_drag", c.baseline_drag);
   return c;
 }
 
@@ -124,6 +126,7 @@ nn::NnTrainOptions readTrainOptions(const Params& p, const nn::NnTrainOptions& d
   o.threads = static_cast<int>(p.integer("threads", o.threads, 1, 256));
   o.missing_prob = p.number("missing_prob", o.missing_prob, 0.0, 1.0);
   o.outlier_prob = p.number("outlier_prob", o.outlier_prob, 0.0, 1.0);
+  o.clean_outliers_m = p.number("clean_outliers_m", o.clean_outliers_m, 0.0, 10.0);
   return o;
 }
 

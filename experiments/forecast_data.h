@@ -54,6 +54,9 @@ struct FlightDataConfig {
 struct FlightDataSet {
   std::vector<SampledTrajectory> observed;  // what a forecaster sees
   std::vector<SampledTrajectory> truth;     // noise-free positions (NaN where unknown)
+  // Per flight: the ball touched the net within its frames (a spin-free physics model that knows
+  // the net predicts these; a learned one has seen few). Empty = unknown.
+  std::vector<char> hit_net;
 };
 
 // Deterministic in (config, seed): flight i draws from makeRng(seed, {i}).

@@ -3,9 +3,14 @@
 //   fig_4_3  error (distance of the predicted mean to the true position, cm) vs prediction horizon
 //            given the first `observed_steps` observations, for each model, plus the
 //            log-likelihood of the truth under each model's per-step Gaussian. Rows:
-//            dataset, model, horizon_steps, mean_error_cm, std_error_cm, loglik_truth.
+//            dataset, model, horizon_steps, mean_error_cm, std_error_cm, median_error_cm,
+//            mean_error_no_net_cm (over the test flights that did not touch the net: the
+//            physics model knows the net, the networks have seen few such flights, and the
+//            few they get metres wrong dominate the plain mean), minus_physics_no_net_cm and
+//            its 95% interval minus_physics_ci95_{lo,hi}_cm (the model's error minus the
+//            physics model's on the same flights clear of the net), loglik_truth, n.
 //   fig_4_4  mean error over the rest of the flight vs number of observed steps. Rows:
-//            dataset, model, observed_steps, mean_error_cm.
+//            dataset, model, observed_steps, mean_error_cm, mean_error_no_net_cm (as fig_4_3).
 // One trial = one test flight. prepare() simulates the training and test flights
 // (experiments/forecast_data.h; `dataset: nospin | spin` picks the launch spin and the vision
 // error model), or, when the data set's section names a `ttlab record` folder in `recorded`,
@@ -168,7 +173,8 @@ struct ForecastBench {
       test = simulateFlights(test_cfg, deriveSeed(seed, {2}));
       if (train_needed) train = simulateFlights(train_cfg, deriveSeed(seed, {1}));
     } else {
-      const auto flights = readRecordedFlights(s.recorded.dataset, s.recorded.floor_z_m);
+      std::vector<char> net_hit;
+      const auto flights = readRecordedFlights(s.recorded.dataset, s.recorded.floor_z_m, &net_hit);
       const int n = static_cast<int>(flights.size());
       const int needed = s.test_flights + (train_needed ? s.train_flights : 0);
       TTLAB_CHECK(n >= needed, "fig_4_3/fig_4_4", s.recorded.dataset, " has ", n,
@@ -176,6 +182,7 @@ struct ForecastBench {
       const GeometricVision vision(s.recorded.vision);
       test = observeFlights(flights, n - s.test_flights, s.test_flights, s.flights.max_steps,
                             vision, deriveSeed(seed, {2}));
+      test.hit_net.assign(net_hit.end() - s.test_flights, net_hit.end());
       if (train_needed) {
         train = observeFlights(flights, 0, s.train_flights, s.flights.max_steps, vision,
                                deriveSeed(seed, {1}));
@@ -202,6 +209,9 @@ struct ForecastBench {
     // Inference runs in the trials, possibly on several harness threads: one torch thread each.
     nn::setTorchThreads(1);
   }
+
+  // 1 if test flight i touched the net, 0 if not, NaN if unknown.
+  double netHit(int i) const { return test.hit_net.empty() ? kNaN : test.hit_net[i]; }
 
   // Forecast of flight i from its first `observed` observations over the next `steps` frames
   // (capped at the flight's end); nullopt if the model cannot forecast from this input.
@@ -232,6 +242,7 @@ class Fig43 final : public Experiment {
       for (int h : horizons_) m.push_back({"err_" + model + "_" + std::to_string(h)});
       for (int h : horizons_) m.push_back({"ll_" + model + "_" + std::to_string(h)});
     }
+    m.push_back({"net_hit"});  // 1 if the test flight touched the net, NaN if unknown
     return m;
   }
 
@@ -260,18 +271,25 @@ class Fig43 final : public Experiment {
       }
       r.insert(r.end(), ll.begin(), ll.end());
     }
+    r.push_back(bench_.netHit(i));
     return r;
   }
 
   std::vector<ResultRow> aggregate(const std::vector<TrialRecord>& trials) const override {
     std::vector<ResultRow> rows;
+    const std::size_t net_col = 2 * horizons_.size() * s_.models.size();
+    const auto physics_it = std::find(s_.models.begin(), s_.models.end(), "physics");
+    const std::size_t physics_col = 2 * horizons_.size() * (physics_it - s_.models.begin());
     std::size_t col = 0;
     for (const auto& model : s_.models) {
       const std::size_t err_col = col, ll_col = col + horizons_.size();
       for (std::size_t j = 0; j < horizons_.size(); ++j) {
-        std::vector<double> err, ll;
+        std::vector<double> err, ll, err_no_net;
         for (const auto& t : trials) {
-          if (std::isfinite(t[err_col + j])) err.push_back(t[err_col + j]);
+          if (std::isfinite(t[err_col + j])) {
+            err.push_back(t[err_col + j]);
+            if (t[net_col] == 0.0) err_no_net.push_back(t[err_col + j]);
+          }
           if (std::isfinite(t[ll_col + j])) ll.push_back(t[ll_col + j]);
         }
         ResultRow row;
@@ -279,6 +297,21 @@ class Fig43 final : public Experiment {
         row.add("horizon_steps", static_cast<double>(horizons_[j]));
         row.add("mean_error_cm", err.empty() ? kNaN : mean(err));
         row.add("std_error_cm", err.size() < 2 ? kNaN : stddev(err));
+        row.add("median_error_cm", err.empty() ? kNaN : median(err));
+        row.add("mean_error_no_net_cm", err_no_net.empty() ? kNaN : mean(err_no_net));
+        // Paired with physics on the same flights (the flights' spread cancels): model error
+        // minus physics error, mean and 95% t interval, over the flights clear of the net.
+        std::vector<double> diff;
+        if (physics_it != s_.models.end()) {
+          for (const auto& t : trials) {
+            const double a = t[err_col + j], b = t[physics_col + j];
+            if (std::isfinite(a) && std::isfinite(b) && t[net_col] == 0.0) diff.push_back(a - b);
+          }
+        }
+        const Interval ci = diff.size() >= 2 ? meanInterval(diff) : Interval{kNaN, kNaN};
+        row.add("minus_physics_no_net_cm", diff.empty() ? kNaN : mean(diff));
+        row.add("minus_physics_ci95_lo_cm", ci.lo);
+        row.add("minus_physics_ci95_hi_cm", ci.hi);
         row.add("loglik_truth", ll.empty() ? kNaN : mean(ll));
         row.add("n", static_cast<double>(err.size()));
         rows.push_back(row);
@@ -305,6 +338,7 @@ class Fig44 final : public Experiment {
     for (const auto& model : s_.models) {
       for (int n : observed_) m.push_back({"err_" + model + "_" + std::to_string(n)});
     }
+    m.push_back({"net_hit"});  // as fig_4_3
     return m;
   }
 
@@ -334,22 +368,27 @@ class Fig44 final : public Experiment {
         r.push_back(100.0 * sum / f->numSteps());
       }
     }
+    r.push_back(bench_.netHit(i));
     return r;
   }
 
   std::vector<ResultRow> aggregate(const std::vector<TrialRecord>& trials) const override {
     std::vector<ResultRow> rows;
+    const std::size_t net_col = observed_.size() * s_.models.size();
     std::size_t col = 0;
     for (const auto& model : s_.models) {
       for (int n : observed_) {
-        std::vector<double> err;
+        std::vector<double> err, err_no_net;
         for (const auto& t : trials) {
-          if (std::isfinite(t[col])) err.push_back(t[col]);
+          if (!std::isfinite(t[col])) continue;
+          err.push_back(t[col]);
+          if (t[net_col] == 0.0) err_no_net.push_back(t[col]);
         }
         ResultRow row;
         row.add("model", model);
         row.add("observed_steps", static_cast<double>(n));
         row.add("mean_error_cm", err.empty() ? kNaN : mean(err));
+        row.add("mean_error_no_net_cm", err_no_net.empty() ? kNaN : mean(err_no_net));
         row.add("n", static_cast<double>(err.size()));
         rows.push_back(row);
         ++col;

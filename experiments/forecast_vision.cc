@@ -75,7 +75,8 @@ Eigen::Vector3d GeometricVision::observe(const Eigen::Vector3d& p_W, std::mt1993
 }
 
 std::vector<std::vector<Eigen::Vector3d>> readRecordedFlights(const std::string& dataset_dir,
-                                                              double floor_z_m) {
+                                                              double floor_z_m,
+                                                              std::vector<char>* net_hit) {
   // Streamed line by line: a full dataset has ~600k rows, too many to hold as strings. The file
   // is written by `ttlab record` (plain numbers, no quoting).
   const std::string path = (std::filesystem::path(dataset_dir) / "trajectories.csv").string();
@@ -109,6 +110,8 @@ std::vector<std::vector<Eigen::Vector3d>> readRecordedFlights(const std::string&
   };
   const std::size_t c_traj = column("trajectory"), c_frame = column("frame"), c_x = column("x_m"),
                     c_y = column("y_m"), c_z = column("z_m");
+  const std::size_t c_net = net_hit != nullptr ? column("net_hit") : 0;
+  if (net_hit != nullptr) net_hit->clear();
   const std::size_t width = fields.size();
   std::vector<std::vector<Eigen::Vector3d>> flights;
   std::vector<int> frames;  // frames seen per trajectory (cut ones included)
@@ -141,6 +144,7 @@ std::vector<std::vector<Eigen::Vector3d>> readRecordedFlights(const std::string&
       flights.resize(id + 1);
       frames.resize(id + 1, 0);
       on_floor.resize(id + 1, 0);
+      if (net_hit != nullptr) net_hit->resize(id + 1, 0);
     }
     const double frame = number(c_frame);
     if (frame != frames[id]) {
@@ -151,7 +155,9 @@ std::vector<std::vector<Eigen::Vector3d>> readRecordedFlights(const std::string&
     ++frames[id];
     const Eigen::Vector3d p(number(c_x), number(c_y), number(c_z));
     if (p.z() < floor_z_m) on_floor[id] = 1;
-    if (!on_floor[id]) flights[id].push_back(p);
+    if (on_floor[id]) continue;
+    flights[id].push_back(p);
+    if (net_hit != nullptr && number(c_net) != 0) (*net_hit)[id] = 1;
   }
   return flights;
 }

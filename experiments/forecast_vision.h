@@ -59,9 +59,12 @@ class GeometricVision {
 
 // True positions per trajectory from DATASET/trajectories.csv of `ttlab record` (frames in order;
 // the frames from the first with z < floor_z_m on are cut: the ball has reached the floor).
-// Throws std::runtime_error naming the file and line on a malformed file.
+// `net_hit` (may be null) receives per trajectory whether its kept frames touched the net (the
+// file's net_hit column, then required). Throws std::runtime_error naming the file and line on a
+// malformed file.
 std::vector<std::vector<Eigen::Vector3d>> readRecordedFlights(const std::string& dataset_dir,
-                                                              double floor_z_m);
+                                                              double floor_z_m,
+                                                              std::vector<char>* net_hit = nullptr);
 
 // Flights [first, first + count) of `flights` (each capped at max_steps frames) as a forecasting
 // data set: truth = the recorded positions, observed = what `vision` reports for them; flight i

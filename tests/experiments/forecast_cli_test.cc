@@ -4,10 +4,13 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "core/random.h"
 #include "experiments/forecast_data.h"
+#include "experiments/forecast_vision.h"
 #include "tests/experiments/test_util.h"
 
 namespace ttlab::experiments {
@@ -45,6 +48,44 @@ TEST(ForecastDataTest, CsvRoundTripKeepsGapsAndTruth) {
   EXPECT_GT(missing, 0);
   // Same seed, same flights.
   EXPECT_EQ(simulateFlights(c, 5).observed[2].p_WBall_m[10].x(), d.observed[2].p_WBall_m[10].x());
+}
+
+TEST(ForecastDataTest, DataSetsSayWhichFlightsHitTheNet) {
+  // Flat launches (vz 0.5-1.5 m/s, the data sets' ranges before the fix) mostly bounce on the
+  // gun's half and hit the net; the others cross it and reach the robot's half (y < -0.5 m).
+  FlightDataConfig c;
+  c.count = 40;
+  c.vz_range_mps[0] = 0.5;
+  c.vz_range_mps[1] = 1.5;
+  const FlightDataSet d = simulateFlights(c, 6);
+  ASSERT_EQ(d.hit_net.size(), 40u);
+  int hits = 0;
+  for (int i = 0; i < 40; ++i) {
+    double min_y = 1e9;
+    for (const auto& p : d.truth[i].p_WBall_m) min_y = std::min(min_y, p.y());
+    hits += d.hit_net[i];
+    if (d.hit_net[i]) {
+      EXPECT_GT(min_y, -0.3) << i;  // stopped by the net
+    } else {
+      EXPECT_LT(min_y, -0.5) << i;
+    }
+  }
+  EXPECT_GT(hits, 10);
+  EXPECT_LT(hits, 40);
+  // Recorded data: the net_hit column of `ttlab record`, over the frames kept above the floor.
+  testing::TempDir dir;
+  std::filesystem::create_directories(dir / "rec");
+  {
+    std::ofstream f(dir / "rec/trajectories.csv");
+    f << "trajectory,frame,x_m,y_m,z_m,net_hit\n"
+      << "0,0,0,0.1,1.0,0\n0,1,0,0.05,0.9,1\n"
+      << "1,0,0,-1,1.0,0\n1,1,0,-1.1,0.05,0\n1,2,0,-1.2,0.0,1\n";
+  }
+  std::vector<char> net_hit;
+  const auto flights = readRecordedFlights(dir / "rec", 0.1, &net_hit);
+  ASSERT_EQ(flights.size(), 2u);
+  EXPECT_EQ(net_hit, (std::vector<char>{1, 0}));  // flight 1's contact is after the floor cut
+  EXPECT_EQ(flights[1].size(), 1u);
 }
 
 TEST(ForecastCliTest, SimulateTrainAndLoad) {
