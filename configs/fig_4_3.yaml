@@ -22,14 +22,15 @@ params:
   samples: 30
   physics: {fit_points: 30, poly_degree: 2, refine_with_physics: true}
   ekf: {accel_noise_m2_s3: 1.0, init_points: 12}
-  # TVAE (thesis 4.3) with the residual output on the bounce-aware baseline (not thesis; README
-  # "Ball forecasting"); the thesis's parameterisation: output: absolute, baseline_bounce: false.
+  # TVAE (thesis 4.3) with the residual output on the drag + bounce baseline (not thesis; README
+  # "Ball forecasting"); the thesis's parameterisation: output: absolute, baseline_bounce: false,
+  # baseline_drag: false.
   # Width and depth chosen on a development seed (README).
   tvae: {horizon_steps: 200, hidden_units: 512, hidden_layers: 2, latent_dim: 32,
-         output: residual, baseline_bounce: true}
+         output: residual, baseline_bounce: true, baseline_drag: true}
   lstm: {hidden_units: 64, layers: 1, train_window_steps: 200}
   training: {max_epochs: 150, batch_size: 32, learning_rate: 0.001, patience: 20, threads: 2,
-             missing_prob: 0.1, outlier_prob: 0.02}
+             missing_prob: 0.1, outlier_prob: 0.02, clean_outliers_m: 0.1}
   tvae_training: {max_epochs: 600, lr_decay: 0.995, patience: 600}
 reference:
   source: "Thesis fig. 4.3 (claims only; the thesis gives no numbers per horizon)"

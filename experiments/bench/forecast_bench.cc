@@ -4,8 +4,9 @@
 //                       weights cost the same as trained ones)
 //   BM_TvaePredictResidual/30  the same with the residual output (core/nn/tvae.h: constant-
 //                       velocity fit of the newest 30 observations + 7 more inputs)
-//   BM_TvaePredictConfigured/30  the TVAE of configs/fig_4_3.yaml: residual output with the
-//                       baseline bounce, 2 hidden layers of 512 units
+//   BM_TvaePredictConfigured/30  the TVAE of configs/fig_4_3.yaml: residual output on the
+//                       drag + bounce baseline (an RK4 flight over the horizon), 2 hidden layers
+//                       of 512 units
 //   BM_PhysicsPredict   physics fit of 30 observations + mean/cov over 170 future steps
 //   BM_EkfUpdate        one EKF predict + gated update at 180 Hz
 #include <benchmark/benchmark.h>
@@ -69,6 +70,7 @@ void BM_TvaePredictConfigured(benchmark::State& state) {
   c.hidden_layers = 2;
   c.output = nn::TvaeOutput::kResidual;
   c.baseline_bounce = true;
+  c.baseline_drag = true;
   tvaePredict(state, c);
 }
 BENCHMARK(BM_TvaePredictConfigured)->Arg(30)->Unit(benchmark::kMicrosecond);

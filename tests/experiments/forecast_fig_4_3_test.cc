@@ -43,6 +43,8 @@ class Fig43Test : public ::testing::Test {
       const std::string key = testing::columnText(row, "dataset") + "/" + testing::columnText(row, "model") + "/" +
                               std::to_string(std::lround(testing::columnNumber(row, "horizon_steps")));
       error_[key] = testing::columnNumber(row, "mean_error_cm");
+      no_net_[key] = testing::columnNumber(row, "mean_error_no_net_cm");
+      median_[key] = testing::columnNumber(row, "median_error_cm");
       loglik_[key] = testing::columnNumber(row, "loglik_truth");
     }
   }
@@ -52,9 +54,17 @@ class Fig43Test : public ::testing::Test {
   static double loglik(const std::string& dataset, const std::string& model, int h) {
     return loglik_.at(dataset + "/" + model + "/" + std::to_string(h));
   }
-  static std::map<std::string, double> error_, loglik_;
+  // Mean over the test flights that did not touch the net.
+  static double errorNoNet(const std::string& dataset, const std::string& model, int h) {
+    return no_net_.at(dataset + "/" + model + "/" + std::to_string(h));
+  }
+  static double medianError(const std::string& dataset, const std::string& model, int h) {
+    return median_.at(dataset + "/" + model + "/" + std::to_string(h));
+  }
+  static std::map<std::string, double> error_, no_net_, median_, loglik_;
 };
-std::map<std::string, double> Fig43Test::error_, Fig43Test::loglik_;
+std::map<std::string, double> Fig43Test::error_, Fig43Test::no_net_, Fig43Test::median_,
+    Fig43Test::loglik_;
 
 TEST_F(Fig43Test, PhysicsIsTheOptimumWithoutSpin) {
   // The simulator's own law: 1 cm noise on 30 observations; the mean over 30 flights at 150
@@ -68,9 +78,9 @@ TEST_F(Fig43Test, PhysicsIsTheOptimumWithoutSpin) {
 
 TEST_F(Fig43Test, TvaeIsAboutEqualToPhysicsAtShortHorizonsWithoutSpin) {
   // Thesis fig. 4.3a: TVAE and physics almost identical in simulation. At CI size the TVAE was
-  // 1.14-1.19x the physics model's error up to 20 frames ahead and 1.5x at 60 (thesis size,
-  // README: 1.1x and 1.7x); 1.5x and 2.5x leave room for the training draw. It is not equal at
-  // long horizons (4x at 150 frames here, 2.6x at thesis size), so that is not asserted.
+  // 0.99-1.18x the physics model's error up to 20 frames ahead and 1.5x at 60 (thesis size,
+  // README: 1.02-1.08x and 1.19x on the flights clear of the net); 1.5x and 2.5x leave room for
+  // the training draw.
   for (int h : {1, 5, 10, 20}) {
     EXPECT_LT(error("nospin", "tvae", h), 1.5 * error("nospin", "physics", h)) << h;
   }
@@ -80,6 +90,23 @@ TEST_F(Fig43Test, TvaeIsAboutEqualToPhysicsAtShortHorizonsWithoutSpin) {
   // thesis size.
   for (const char* d : {"nospin", "spin"}) {
     EXPECT_GT(error(d, "lstm", 150), 3.0 * error(d, "tvae", 150)) << d;
+  }
+}
+
+TEST_F(Fig43Test, TvaeMedianStaysNearPhysicsAtEveryHorizon) {
+  // At this size the TVAE is far from trained at long horizons (README: at thesis size its
+  // median is 1.15x physics at 150 frames without spin and below physics with spin); this checks
+  // that no horizon breaks down, as the 150-frame one once did on recorded data (90 cm). The
+  // median, because a single mispredicted bounce among 30 flights moves the mean by centimetres.
+  // Measured here: at most 1.86x without spin and 1.85x with it; 2.5x leaves room for the draw.
+  for (int h : {1, 5, 10, 20, 40, 60, 80, 100, 120, 150}) {
+    for (const char* d : {"nospin", "spin"}) {
+      EXPECT_LT(medianError(d, "tvae", h), 2.5 * medianError(d, "physics", h)) << d << " " << h;
+    }
+  }
+  // The mean over the flights clear of the net is reported.
+  for (const char* d : {"nospin", "spin"}) {
+    EXPECT_TRUE(std::isfinite(errorNoNet(d, "tvae", 150))) << d;
   }
 }
 
