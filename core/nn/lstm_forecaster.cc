@@ -138,10 +138,8 @@ LstmForecaster LstmForecaster::train(std::span<const SampledTrajectory> trajecto
               ", expected learning_rate > 0 and 0 < lr_decay <= 1");
   TTLAB_CHECK(options.validation_fraction > 0 && options.validation_fraction < 1, where,
               "validation_fraction = ", options.validation_fraction, ", expected in (0, 1)");
-  TTLAB_CHECK(options.clean_outliers_m >= 0, where, "clean_outliers_m = ",
-              options.clean_outliers_m, ", expected >= 0 (0 = off)");
   const std::vector<SampledTrajectory> cleaned =
-      detail::cleanedTrainingSet(trajectories, options.clean_outliers_m);
+      detail::cleanedTrainingSet(trajectories, options.clean_outliers_m, where);
   if (!cleaned.empty()) trajectories = cleaned;
   const auto t_start = std::chrono::steady_clock::now();
   setTorchThreads(options.threads);

@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "core/ball_forecaster.h"
+#include "core/check.h"
 #include "core/trajectory_cleaning.h"
 
 namespace ttlab::nn::detail {
@@ -258,13 +259,15 @@ inline torch::Tensor normalTensor(std::vector<std::int64_t> shape, std::mt19937_
   return t;
 }
 
-// Seeded split of [0, n) into (train, validation) index lists.
 // The training trajectories cleaned as NnTrainOptions::clean_outliers_m says; empty when it is 0
-// (train on `data` as it is).
+// (train on `data` as it is). std::invalid_argument naming `where` if it is negative.
 inline std::vector<SampledTrajectory> cleanedTrainingSet(std::span<const SampledTrajectory> data,
-                                                         double clean_outliers_m) {
+                                                         double clean_outliers_m,
+                                                         const char* where) {
+  TTLAB_CHECK(clean_outliers_m >= 0, where, "clean_outliers_m = ", clean_outliers_m,
+              ", expected >= 0 (0 = off)");
   std::vector<SampledTrajectory> out;
-  if (clean_outliers_m <= 0.0) return out;
+  if (clean_outliers_m == 0.0) return out;
   TrajectoryCleaningOptions options;
   options.max_residual_m = clean_outliers_m;
   out.reserve(data.size());
@@ -272,6 +275,7 @@ inline std::vector<SampledTrajectory> cleanedTrainingSet(std::span<const Sampled
   return out;
 }
 
+// Seeded split of [0, n) into (train, validation) index lists.
 inline std::pair<std::vector<int>, std::vector<int>> splitIndices(int n, double validation_fraction,
                                                                   std::mt19937_64& rng) {
   std::vector<int> idx(n);

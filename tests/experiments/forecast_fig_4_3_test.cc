@@ -42,29 +42,32 @@ class Fig43Test : public ::testing::Test {
     for (const ResultRow& row : s.rows) {
       const std::string key = testing::columnText(row, "dataset") + "/" + testing::columnText(row, "model") + "/" +
                               std::to_string(std::lround(testing::columnNumber(row, "horizon_steps")));
-      error_[key] = testing::columnNumber(row, "mean_error_cm");
-      no_net_[key] = testing::columnNumber(row, "mean_error_no_net_cm");
-      median_[key] = testing::columnNumber(row, "median_error_cm");
-      loglik_[key] = testing::columnNumber(row, "loglik_truth");
+      for (const char* column : {"mean_error_cm", "mean_error_no_net_cm", "median_error_cm",
+                                 "loglik_truth"}) {
+        values_[std::string(column) + "/" + key] = testing::columnNumber(row, column);
+      }
     }
   }
-  static double error(const std::string& dataset, const std::string& model, int h) {
-    return error_.at(dataset + "/" + model + "/" + std::to_string(h));
+  static double value(const char* column, const std::string& dataset, const std::string& model,
+                      int h) {
+    return values_.at(std::string(column) + "/" + dataset + "/" + model + "/" + std::to_string(h));
   }
-  static double loglik(const std::string& dataset, const std::string& model, int h) {
-    return loglik_.at(dataset + "/" + model + "/" + std::to_string(h));
+  static double error(const std::string& d, const std::string& m, int h) {
+    return value("mean_error_cm", d, m, h);
   }
   // Mean over the test flights that did not touch the net.
-  static double errorNoNet(const std::string& dataset, const std::string& model, int h) {
-    return no_net_.at(dataset + "/" + model + "/" + std::to_string(h));
+  static double errorNoNet(const std::string& d, const std::string& m, int h) {
+    return value("mean_error_no_net_cm", d, m, h);
   }
-  static double medianError(const std::string& dataset, const std::string& model, int h) {
-    return median_.at(dataset + "/" + model + "/" + std::to_string(h));
+  static double medianError(const std::string& d, const std::string& m, int h) {
+    return value("median_error_cm", d, m, h);
   }
-  static std::map<std::string, double> error_, no_net_, median_, loglik_;
+  static double loglik(const std::string& d, const std::string& m, int h) {
+    return value("loglik_truth", d, m, h);
+  }
+  static std::map<std::string, double> values_;  // "column/dataset/model/horizon"
 };
-std::map<std::string, double> Fig43Test::error_, Fig43Test::no_net_, Fig43Test::median_,
-    Fig43Test::loglik_;
+std::map<std::string, double> Fig43Test::values_;
 
 TEST_F(Fig43Test, PhysicsIsTheOptimumWithoutSpin) {
   // The simulator's own law: 1 cm noise on 30 observations; the mean over 30 flights at 150
