@@ -75,63 +75,55 @@ add_library(ttlab_torch INTERFACE)
 target_link_libraries(ttlab_torch INTERFACE ${TORCH_LIBRARIES})
 target_include_directories(ttlab_torch SYSTEM INTERFACE ${TORCH_INCLUDE_DIRS})
 
-function(ttlab_folder_library name folder)
-  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/${folder}/*.cc)
-  if(srcs)
-    add_library(${name} STATIC ${srcs})
-  else()
-    add_library(${name} INTERFACE)
-  endif()
-  get_target_property(type ${name} TYPE)
-  if(type STREQUAL "INTERFACE_LIBRARY")
-    target_include_directories(${name} INTERFACE ${CMAKE_SOURCE_DIR})
-  else()
-    target_include_directories(${name} PUBLIC ${CMAKE_SOURCE_DIR})
-  endif()
+# One static library per source folder (core and experiments/ have several, by domain). Sources
+# are globbed: a concept is a header/source pair dropped into its folder.
+function(ttlab_library name)
+  cmake_parse_arguments(arg "" "" "GLOBS;EXCLUDE" ${ARGN})
+  set(srcs)
+  foreach(glob ${arg_GLOBS})
+    file(GLOB_RECURSE found CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/${glob})
+    list(APPEND srcs ${found})
+  endforeach()
+  foreach(pattern ${arg_EXCLUDE})
+    list(FILTER srcs EXCLUDE REGEX "${pattern}")
+  endforeach()
+  add_library(${name} STATIC ${srcs})
+  target_include_directories(${name} PUBLIC ${CMAKE_SOURCE_DIR})
 endfunction()
 
-# Folders may still be empty (interface-only targets): usage requirements go through these.
-function(ttlab_scope name out)
-  get_target_property(type ${name} TYPE)
-  if(type STREQUAL "INTERFACE_LIBRARY")
-    set(${out} INTERFACE PARENT_SCOPE)
-  else()
-    set(${out} PUBLIC PARENT_SCOPE)
-  endif()
-endfunction()
-
-function(ttlab_link name)
-  ttlab_scope(${name} scope)
-  target_link_libraries(${name} ${scope} ${ARGN})
-endfunction()
-
-ttlab_folder_library(ttlab_core core)
-ttlab_link(ttlab_core Eigen3::Eigen)
+ttlab_library(ttlab_core GLOBS core/*.cc EXCLUDE "/core/forecast/nn/")
+target_link_libraries(ttlab_core PUBLIC Eigen3::Eigen)
 
 # Neural forecasters: core's math with LibTorch, kept apart so core itself links Eigen only.
-ttlab_folder_library(ttlab_core_nn core/nn)
-ttlab_link(ttlab_core_nn ttlab_core ttlab_torch)
+ttlab_library(ttlab_nn GLOBS core/forecast/nn/*.cc)
+target_link_libraries(ttlab_nn PUBLIC ttlab_core ttlab_torch)
 
-ttlab_folder_library(ttlab_vision vision)
-ttlab_link(ttlab_vision ttlab_core ${OpenCV_LIBS} yaml-cpp)
-ttlab_scope(ttlab_vision vision_scope)
-target_include_directories(ttlab_vision SYSTEM ${vision_scope} ${OpenCV_INCLUDE_DIRS})
+ttlab_library(ttlab_vision GLOBS vision/*.cc)
+target_link_libraries(ttlab_vision PUBLIC ttlab_core ${OpenCV_LIBS} yaml-cpp)
+target_include_directories(ttlab_vision SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 
-ttlab_folder_library(ttlab_sim sim)
-ttlab_link(ttlab_sim ttlab_core ttlab_mujoco Threads::Threads)
-ttlab_scope(ttlab_sim sim_scope)
-target_compile_definitions(ttlab_sim ${sim_scope} TTLAB_MODELS_DIR="${CMAKE_SOURCE_DIR}/models")
+ttlab_library(ttlab_sim GLOBS sim/*.cc)
+target_link_libraries(ttlab_sim PUBLIC ttlab_core ttlab_mujoco Threads::Threads)
+target_compile_definitions(ttlab_sim PRIVATE TTLAB_MODELS_DIR="${CMAKE_SOURCE_DIR}/models")
 
-ttlab_folder_library(ttlab_policies policies)
-ttlab_link(ttlab_policies ttlab_core)
+ttlab_library(ttlab_policies GLOBS policies/*.cc)
+target_link_libraries(ttlab_policies PUBLIC ttlab_core)
 
-# The harness: configs, sweeps, results. Experiment runners and CLI subcommands register
-# themselves from their own translation units, so the library is linked whole.
-ttlab_folder_library(ttlab_experiments experiments)
-ttlab_link(ttlab_experiments ttlab_core ttlab_core_nn ttlab_vision ttlab_sim ttlab_policies
-           yaml-cpp nlohmann_json::nlohmann_json CLI11::CLI11 Threads::Threads ${OpenCV_LIBS})
-target_compile_definitions(ttlab_experiments PUBLIC
-  TTLAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}" TTLAB_CONFIGS_DIR="${CMAKE_SOURCE_DIR}/configs")
+# experiments/ in four rooms. The harness (configs, sweeps, results, reports) knows nothing of the
+# lab: yaml-cpp, JSON and core's utilities only.
+ttlab_library(ttlab_harness GLOBS experiments/harness/*.cc)
+target_link_libraries(ttlab_harness PUBLIC ttlab_core yaml-cpp nlohmann_json::nlohmann_json Threads::Threads)
+target_compile_definitions(ttlab_harness PRIVATE TTLAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+# The wiring: sim's world and vision behind the policies' interfaces, flight data sets, forecasters.
+ttlab_library(ttlab_lab GLOBS experiments/lab/*.cc)
+target_link_libraries(ttlab_lab PUBLIC ttlab_harness ttlab_core ttlab_nn ttlab_vision ttlab_sim
+                      ttlab_policies ${OpenCV_LIBS})
+
+# Experiment runners register themselves from their own translation units, so whatever links them
+# links the archive whole.
+ttlab_library(ttlab_runners GLOBS experiments/runners/*.cc)
+target_link_libraries(ttlab_runners PUBLIC ttlab_lab ttlab_harness)
 
 # The default config of `ttlab run` is embedded in the binary, so it runs without a checkout.
 set(TTLAB_DEFAULT_CONFIG ${CMAKE_SOURCE_DIR}/configs/quickstart.yaml)
@@ -143,43 +135,56 @@ configure_file(${CMAKE_SOURCE_DIR}/experiments/cli/default_config.h.in
 file(GLOB cli_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/experiments/cli/*.cc)
 add_executable(ttlab ${cli_srcs})
 target_include_directories(ttlab PRIVATE ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(ttlab PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,ttlab_experiments>"
-                      ttlab_core_nn ttlab_vision ttlab_sim ttlab_policies ttlab_core)
+target_link_libraries(ttlab PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,ttlab_runners>" ttlab_lab
+                      ttlab_harness CLI11::CLI11)
 
-# One benchmark binary per area: experiments/bench/<area>_bench.cc -> build/bin/<area>_bench.
+# One benchmark binary per area: experiments/bench/<area>_bench.cc -> build/bin/<area>_bench, each
+# linking only what it includes.
+set(ttlab_bench_links_forecast_bench ttlab_nn)
+set(ttlab_bench_links_policy_bench ttlab_lab)
+set(ttlab_bench_links_promp_bench ttlab_lab)
+set(ttlab_bench_links_render_bench ttlab_sim)
+set(ttlab_bench_links_sim_bench ttlab_sim)
+set(ttlab_bench_links_vision_bench ttlab_vision)
 file(GLOB bench_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/experiments/bench/*_bench.cc)
 foreach(src ${bench_srcs})
   get_filename_component(bench ${src} NAME_WE)
+  if(NOT DEFINED ttlab_bench_links_${bench})
+    message(FATAL_ERROR "${src}: name the libraries it links in CMakeLists.txt (ttlab_bench_links_${bench})")
+  endif()
   add_executable(${bench} ${src})
-  target_link_libraries(${bench} PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,ttlab_experiments>"
-                        benchmark::benchmark)
+  target_link_libraries(${bench} PRIVATE ${ttlab_bench_links_${bench}} benchmark::benchmark)
 endforeach()
 
-# Tests mirror the source tree: tests/<folder>/*_test.cc -> one GoogleTest binary per folder.
+# Tests mirror the source tree: one GoogleTest binary per target, from the tests/ folder that
+# mirrors it.
 enable_testing()
 include(GoogleTest)
 # The unit tests alone (no experiment runs), for the sanitizer build in CI.
 add_custom_target(unit_tests)
-set(ttlab_test_links_core ttlab_core)
-set(ttlab_test_links_core_nn ttlab_core_nn)
-set(ttlab_test_links_vision ttlab_vision)
-set(ttlab_test_links_sim ttlab_sim)
-set(ttlab_test_links_policies ttlab_policies)
-set(ttlab_test_links_experiments "$<LINK_LIBRARY:WHOLE_ARCHIVE,ttlab_experiments>")
-foreach(folder core core/nn vision sim policies experiments)
-  file(GLOB test_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/${folder}/*_test.cc)
-  if(test_srcs)
-    string(REPLACE "/" "_" tname ${folder})
-    add_executable(${tname}_tests ${test_srcs})
-    target_link_libraries(${tname}_tests PRIVATE ${ttlab_test_links_${tname}}
-                          GTest::gtest GTest::gtest_main GTest::gmock)
-    target_compile_definitions(${tname}_tests PRIVATE
-      TTLAB_BIN="${CMAKE_BINARY_DIR}/bin/ttlab" TTLAB_TEST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-    if(tname STREQUAL "experiments")
-      add_dependencies(${tname}_tests ttlab)
-    else()
-      add_dependencies(unit_tests ${tname}_tests)
-    endif()
-    gtest_discover_tests(${tname}_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS ${tname})
-  endif()
-endforeach()
+function(ttlab_tests name label)
+  cmake_parse_arguments(arg "" "" "GLOBS;EXCLUDE;LINKS" ${ARGN})
+  set(srcs)
+  foreach(glob ${arg_GLOBS})
+    file(GLOB_RECURSE found CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/${glob})
+    list(APPEND srcs ${found})
+  endforeach()
+  foreach(pattern ${arg_EXCLUDE})
+    list(FILTER srcs EXCLUDE REGEX "${pattern}")
+  endforeach()
+  add_executable(${name} ${srcs})
+  target_link_libraries(${name} PRIVATE ${arg_LINKS} GTest::gtest GTest::gtest_main GTest::gmock)
+  target_compile_definitions(${name} PRIVATE
+    TTLAB_BIN="${CMAKE_BINARY_DIR}/bin/ttlab" TTLAB_TEST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES LABELS ${label})
+endfunction()
+
+ttlab_tests(core_tests core GLOBS tests/core/*_test.cc EXCLUDE "/tests/core/forecast/nn/" LINKS ttlab_core)
+ttlab_tests(nn_tests nn GLOBS tests/core/forecast/nn/*_test.cc LINKS ttlab_nn)
+ttlab_tests(vision_tests vision GLOBS tests/vision/*_test.cc LINKS ttlab_vision)
+ttlab_tests(sim_tests sim GLOBS tests/sim/*_test.cc LINKS ttlab_sim)
+ttlab_tests(policies_tests policies GLOBS tests/policies/*_test.cc LINKS ttlab_policies)
+add_dependencies(unit_tests core_tests nn_tests vision_tests sim_tests policies_tests)
+ttlab_tests(experiments_tests experiments GLOBS tests/experiments/*_test.cc
+            LINKS "$<LINK_LIBRARY:WHOLE_ARCHIVE,ttlab_runners>" ttlab_lab ttlab_harness)
+add_dependencies(experiments_tests ttlab)

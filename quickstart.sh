@@ -51,7 +51,7 @@ case "$cmd" in
       configure build-asan -DCMAKE_BUILD_TYPE=Debug -DTTLAB_SANITIZE=ON
       cmake --build build-asan -j "$jobs" --target unit_tests
       (cd build-asan && ASAN_OPTIONS=detect_leaks=0 ctest --output-on-failure -j "$jobs" \
-        --timeout 1500 -L '^(core|core_nn|vision|sim|policies)$')
+        --timeout 1500 -L '^(core|nn|vision|sim|policies)$')
     fi
     ;;
   *)

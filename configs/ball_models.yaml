@@ -1,5 +1,5 @@
 # Thesis section 4.4.4: the best policy (re-planning, Gaussian prior) with each ball model as its
-# forecaster (experiments/policy_forecasters.h), at the gun setting the learned ball models were
+# forecaster (experiments/lab/policy_forecasters.h), at the gun setting the learned ball models were
 # trained on (6.0 m/s) and at a faster one they never saw (6.6 m/s; the striking ProMP's
 # demonstrations are recorded at each cell's gun, as the policy needs). The ball ProMP and the
 # TVAE learn at prepare() from `ball_model.promp.flights` / `ball_model.flights` gun flights recorded in MuJoCo at

@@ -1,5 +1,5 @@
 # Safety of the ProMP policy (Algorithm 5): ordinary gun balls mixed with balls no stroke should
-# chase (experiments/policy_safety.h: net_roll, out_of_reach, too_fast, behind), one sweep cell per
+# chase (experiments/lab/policy_safety.h: net_roll, out_of_reach, too_fast, behind), one sweep cell per
 # class. The same ProMP (demonstrations on the ordinary gun) and the best table-2.3 policy
 # (re-planning, Gaussian hit-time prior); geometric vision through the world's 4 cameras, the
 # consensus and the tracker. The policy's only guard is its likelihood threshold: `refused` counts

@@ -2,7 +2,7 @@
 # Algorithm 1) with re-planning on/off and a uniform or Gaussian (z ~ N(0.5, 0.1)) hit-time prior,
 # the ball gun fixed. Geometric vision: every 180 Hz frame projected into the world's 4 ceiling
 # cameras (1.3 px noise, 5% of the reports lost, 5% replaced by a random pixel), robust consensus,
-# the chi-square tracker (experiments/policy_vision.h).
+# the chi-square tracker (experiments/lab/policy_vision.h).
 experiment: table_tennis
 description: "Hit and success rates vs re-planning and hit-time prior (thesis table 2.3)"
 seed: 23

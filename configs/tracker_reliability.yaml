@@ -4,7 +4,7 @@
 # dataset, cut where the ball reaches the floor; each 180 Hz frame is projected into the world's
 # 4-camera ceiling rig, 1.3 px noise, each report replaced by a uniformly random pixel with
 # probability outlier_prob and lost with probability miss_prob, robust consensus with the
-# play-volume gate, then core/ball_tracker.h gated by the physics forecaster.
+# play-volume gate, then core/ball/ball_tracker.h gated by the physics forecaster.
 # First: ttlab record configs/record_spin.yaml --out data/spin   (2200 launches, ~145 frames each
 # until the floor; 800 of them give > 100k frames per cell).
 # flights.source: physics uses core/ball_physics flights with up to 200 rad/s of spin instead.

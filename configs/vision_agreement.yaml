@@ -5,8 +5,8 @@
 # trials = 40 flights x 270 = 10800. Cell `rendered`: the scene as recorded (arms parked, gun at the
 # launch), the 4 ceiling cameras rendered, the 5x5 unit + Algorithm 6 (trained in prepare() on 40
 # rendered frames, as table_3_1_rendered), robust consensus. Cell `geometric`:
-# experiments/forecast_vision.h with the values meant for fig_4_3's spin dataset (1.3 px, 5%
-# outliers, 5% misses). Columns: see experiments/vision_agreement_experiments.cc.
+# experiments/lab/forecast_vision.h with the values meant for fig_4_3's spin dataset (1.3 px, 5%
+# outliers, 5% misses). Columns: see experiments/runners/vision_agreement.cc.
 # First: ttlab record configs/record_spin.yaml --out data/spin   (or --set params.recorded=DIR)
 experiment: vision_agreement
 description: "Rendered vs geometric vision on recorded spin flights (issue 6, fig 4.3)"

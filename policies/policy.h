@@ -10,7 +10,7 @@
 #include "policies/ball_observer.h"
 #include "policies/robot_interface.h"
 
-namespace ttlab {
+namespace ttlab::policies {
 
 class Policy {
  public:
@@ -20,4 +20,4 @@ class Policy {
   virtual void update(RobotInterface& robot, BallObserver& observer) = 0;
 };
 
-}  // namespace ttlab
+}  // namespace ttlab::policies

@@ -8,7 +8,7 @@
 #include "core/gaussian.h"
 #include "policies/teacher_policy.h"
 
-namespace ttlab {
+namespace ttlab::policies {
 namespace {
 
 constexpr double kMinusInf = -std::numeric_limits<double>::infinity();
@@ -288,4 +288,4 @@ void ProMPPolicy::execute(RobotInterface& robot) {
   phase_ = PolicyPhase::kExecuting;
 }
 
-}  // namespace ttlab
+}  // namespace ttlab::policies

@@ -35,14 +35,14 @@
 #include <span>
 #include <vector>
 
-#include "core/ball_forecaster.h"
-#include "core/forward_kinematics.h"
-#include "core/hitting_likelihood.h"
-#include "core/promp.h"
-#include "core/task_space.h"
+#include "core/forecast/ball_forecaster.h"
+#include "core/kinematics/forward_kinematics.h"
+#include "core/promp/promp_hitting_likelihood.h"
+#include "core/promp/promp.h"
+#include "core/promp/promp_task_space.h"
 #include "policies/policy.h"
 
-namespace ttlab {
+namespace ttlab::policies {
 
 struct ProMPPolicyConfig {
   bool replanning = true;
@@ -151,4 +151,4 @@ class ProMPPolicy final : public Policy {
   HitTimeSearch search_;
 };
 
-}  // namespace ttlab
+}  // namespace ttlab::policies

@@ -5,7 +5,7 @@
 
 #include "core/check.h"
 
-namespace ttlab {
+namespace ttlab::policies {
 
 JointTrajectory::JointTrajectory(double t0_s, double dt_s) : t0_s_(t0_s), dt_s_(dt_s) {
   TTLAB_CHECK(std::isfinite(t0_s), "JointTrajectory", "t0_s is ", t0_s, ", expected finite");
@@ -59,4 +59,4 @@ JointSample JointTrajectory::at(double t_s) const {
   return out;
 }
 
-}  // namespace ttlab
+}  // namespace ttlab::policies

@@ -16,7 +16,7 @@
 #include <Eigen/Core>
 #include <vector>
 
-namespace ttlab {
+namespace ttlab::policies {
 
 inline constexpr int kRobotDofs = 7;
 using RobotJoints = Eigen::Matrix<double, kRobotDofs, 1>;
@@ -75,4 +75,4 @@ class RobotInterface {
   virtual void sendTrajectory(const JointTrajectory& trajectory) = 0;
 };
 
-}  // namespace ttlab
+}  // namespace ttlab::policies

@@ -5,7 +5,7 @@
 
 #include "core/check.h"
 
-namespace ttlab {
+namespace ttlab::policies {
 
 std::optional<double> detectHitTime(const std::vector<double>& t_s,
                                     const std::vector<Eigen::Vector3d>& p_WBall_m,
@@ -74,4 +74,4 @@ std::optional<StrokeSegment> segmentStroke(const std::vector<double>& t_s,
   return StrokeSegment{begin, end, t_s[begin], t_s[end], joint};
 }
 
-}  // namespace ttlab
+}  // namespace ttlab::policies

@@ -19,7 +19,7 @@
 
 #include "policies/robot_interface.h"
 
-namespace ttlab {
+namespace ttlab::policies {
 
 struct HitDetectionOptions {
   // Unit direction pointing from the opponent's side towards the robot that hits (e.g. -y for
@@ -52,4 +52,4 @@ std::optional<StrokeSegment> segmentStroke(const std::vector<double>& t_s,
                                            const std::vector<RobotJoints>& qd_radps,
                                            double t_hit_s, double rest_speed_radps = 0.02);
 
-}  // namespace ttlab
+}  // namespace ttlab::policies

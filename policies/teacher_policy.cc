@@ -5,7 +5,7 @@
 
 #include "core/check.h"
 
-namespace ttlab {
+namespace ttlab::policies {
 namespace {
 
 // Flight after the hit: first table bounce (point, time) or nullopt if the ball hits the net or
@@ -228,9 +228,9 @@ JointTrajectory strokeTrajectory(const JointSample& start, double t_start_s,
   return trajectory;
 }
 
-}  // namespace ttlab
+}  // namespace ttlab::policies
 
-namespace ttlab {
+namespace ttlab::policies {
 
 TeacherArm defaultTeacherArm() {
   TeacherArm arm;
@@ -382,4 +382,4 @@ std::optional<TeacherStroke> planTeacherStroke(const TeacherConfig& c, const Bal
   return stroke;
 }
 
-}  // namespace ttlab
+}  // namespace ttlab::policies

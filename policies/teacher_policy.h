@@ -9,7 +9,7 @@
 // (hitting plane, target, flight time, swing duration, posture) is drawn from a seeded rng: the
 // demonstrations vary like a person's do.
 //
-// Frames and units: SI; world frame W of core/ball_physics.h. "forward" is the unit direction from
+// Frames and units: SI; world frame W of core/ball/ball_physics.h. "forward" is the unit direction from
 // the robot towards the opponent (+y for the arm at y < 0). The racket face normal n_W points
 // from the face towards the ball it hits (towards the opponent for a forward stroke); the ball's
 // centre touches the face when it is (ball radius + face_offset_m) from the blade centre along n.
@@ -19,11 +19,11 @@
 #include <optional>
 #include <random>
 
-#include "core/ball_physics.h"
-#include "core/wam_kinematics.h"
+#include "core/ball/ball_physics.h"
+#include "core/kinematics/wam_kinematics.h"
 #include "policies/robot_interface.h"
 
-namespace ttlab {
+namespace ttlab::policies {
 
 // Racket restitution model: the ball state right before the hit and the racket's motion at the
 // instant of impact, and what core's bounce() makes of them.
@@ -197,4 +197,4 @@ std::optional<TeacherStroke> planTeacherStroke(const TeacherConfig& config, cons
                                                std::mt19937_64& rng,
                                                double face_offset_m = 0.005);
 
-}  // namespace ttlab
+}  // namespace ttlab::policies

@@ -5,7 +5,7 @@
 
 #include "core/check.h"
 
-namespace ttlab {
+namespace ttlab::sim {
 
 ArmController::ArmController(const World& world, int arm, const ArmGains& gains)
     : arm_(arm), gains_(gains) {
@@ -53,4 +53,4 @@ ControlOutput ArmController::update(World& world, const DesiredJoints& desired) 
   return out;
 }
 
-}  // namespace ttlab
+}  // namespace ttlab::sim

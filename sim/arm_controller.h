@@ -13,7 +13,7 @@
 
 #include "sim/world.h"
 
-namespace ttlab {
+namespace ttlab::sim {
 
 struct ArmGains {
   // Defaults in the spirit of libbarrett's joint-position gains, scaled to the link inertias:
@@ -53,4 +53,4 @@ class ArmController {
   mjData* inverse_ = nullptr;
 };
 
-}  // namespace ttlab
+}  // namespace ttlab::sim

@@ -4,7 +4,7 @@
 
 #include "core/check.h"
 
-namespace ttlab {
+namespace ttlab::sim {
 
 double Distribution::sample(std::mt19937_64& rng) const {
   switch (kind) {
@@ -70,4 +70,4 @@ GunLaunch sampleLaunch(const BallGunConfig& config, int target, std::mt19937_64&
   return launch;
 }
 
-}  // namespace ttlab
+}  // namespace ttlab::sim

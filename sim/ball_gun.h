@@ -16,9 +16,9 @@
 #include <array>
 #include <random>
 
-#include "core/ball_physics.h"
+#include "core/ball/ball_physics.h"
 
-namespace ttlab {
+namespace ttlab::sim {
 
 // A scalar distribution: fixed (mean), uniform on [mean - spread, mean + spread], or normal with
 // standard deviation spread.
@@ -57,4 +57,4 @@ struct GunLaunch {
 // Draws one launch towards robot `target` (0 or 1).
 GunLaunch sampleLaunch(const BallGunConfig& config, int target, std::mt19937_64& rng);
 
-}  // namespace ttlab
+}  // namespace ttlab::sim

@@ -4,7 +4,7 @@
 
 #include "core/check.h"
 
-namespace ttlab {
+namespace ttlab::sim {
 
 FrameClock::FrameClock(const CameraTiming& timing) : timing_(timing) {
   TTLAB_CHECK(std::isfinite(timing.rate_hz) && timing.rate_hz > 0.0, "FrameClock", "rate_hz is ",
@@ -32,4 +32,4 @@ bool FrameClock::due(double t_end_s, double dt_s, CameraFrame& frame) {
   return true;
 }
 
-}  // namespace ttlab
+}  // namespace ttlab::sim

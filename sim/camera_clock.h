@@ -13,7 +13,7 @@
 #include <deque>
 #include <utility>
 
-namespace ttlab {
+namespace ttlab::sim {
 
 struct CameraTiming {
   double rate_hz = 180.0;   // thesis: 4 cameras at 180 Hz
@@ -61,4 +61,4 @@ class LatencyQueue {
   std::deque<std::pair<double, T>> items_;
 };
 
-}  // namespace ttlab
+}  // namespace ttlab::sim

@@ -4,7 +4,7 @@
 
 #include "core/check.h"
 
-namespace ttlab {
+namespace ttlab::sim {
 
 Episode::Episode(const EpisodeConfig& config)
     : config_(config), judge_(config.judge), clock_(config.cameras) {
@@ -71,4 +71,4 @@ const EpisodeOutcome& Episode::run() {
   return judge_.outcome();
 }
 
-}  // namespace ttlab
+}  // namespace ttlab::sim

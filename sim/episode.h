@@ -17,7 +17,7 @@
 #include "sim/judge.h"
 #include "sim/world.h"
 
-namespace ttlab {
+namespace ttlab::sim {
 
 struct EpisodeConfig {
   WorldConfig world;
@@ -75,4 +75,4 @@ class Episode {
   bool over_ = false;
 };
 
-}  // namespace ttlab
+}  // namespace ttlab::sim

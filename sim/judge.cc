@@ -4,7 +4,7 @@
 
 #include "core/check.h"
 
-namespace ttlab {
+namespace ttlab::sim {
 
 Judge::Judge(const JudgeConfig& config) : config_(config) {
   TTLAB_CHECK(config.robot == 0 || config.robot == 1, "Judge", "robot is ", config.robot,
@@ -53,4 +53,4 @@ void Judge::observe(const World& world, bool torque_clipped) {
   if (world.ballOnFloor()) decided_ = true;
 }
 
-}  // namespace ttlab
+}  // namespace ttlab::sim

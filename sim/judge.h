@@ -14,7 +14,7 @@
 
 #include "sim/world.h"
 
-namespace ttlab {
+namespace ttlab::sim {
 
 struct JudgeConfig {
   int robot = 0;
@@ -64,4 +64,4 @@ class Judge {
   double side_ = -1.0;  // sign of y on the robot's half
 };
 
-}  // namespace ttlab
+}  // namespace ttlab::sim

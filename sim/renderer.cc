@@ -130,7 +130,7 @@ mjrRect Renderer::tileViewport(int index) const {
                  options_.height_px};
 }
 
-void Renderer::copyTile(int index, int buffer_width_px, CameraFrame& frame) const {
+void Renderer::copyTile(int index, int buffer_width_px, CameraImage& frame) const {
   const mjrRect tile = options_.tile_cameras ? tileViewport(index) : mjrRect{0, 0, 0, 0};
   const std::size_t row_bytes = 3 * static_cast<std::size_t>(options_.width_px);
   for (int row = 0; row < options_.height_px; ++row) {
@@ -142,12 +142,12 @@ void Renderer::copyTile(int index, int buffer_width_px, CameraFrame& frame) cons
   }
 }
 
-void Renderer::render(mjData* data, std::vector<CameraFrame>& frames) {
+void Renderer::render(mjData* data, std::vector<CameraImage>& frames) {
   TTLAB_CHECK(data != nullptr, "Renderer::render", "data is null");
   const int n = numCameras();
   if (static_cast<int>(frames.size()) != n) frames.resize(n);
   for (int i = 0; i < n; ++i) {
-    CameraFrame& frame = frames[i];
+    CameraImage& frame = frames[i];
     frame.camera_id = camera_ids_[i];
     if (frame.camera_name != camera_names_[i]) frame.camera_name = camera_names_[i];
     frame.time_s = data->time;

@@ -60,7 +60,7 @@ struct RgbImage {
 };
 
 // One camera's image and the simulation time of the state it shows.
-struct CameraFrame {
+struct CameraImage {
   int camera_id = -1;  // MuJoCo camera id
   std::string camera_name;
   double time_s = 0.0;  // mjData::time when rendered
@@ -82,7 +82,7 @@ class Renderer {
   // call mj_forward or mj_step first). `frames` is resized to numCameras() on the first call and
   // reused afterwards without allocation. mjv_updateScene needs a non-const mjData; for fixed
   // cameras it does not change it.
-  void render(mjData* data, std::vector<CameraFrame>& frames);
+  void render(mjData* data, std::vector<CameraImage>& frames);
 
   int numCameras() const { return static_cast<int>(cameras_.size()); }
   const std::vector<int>& cameraIds() const { return camera_ids_; }
@@ -91,7 +91,7 @@ class Renderer {
  private:
   void makeCurrent();
   mjrRect tileViewport(int index) const;
-  void copyTile(int index, int buffer_width_px, CameraFrame& frame) const;
+  void copyTile(int index, int buffer_width_px, CameraImage& frame) const;
 
   const mjModel* model_;
   RenderOptions options_;

@@ -7,7 +7,9 @@
 
 #include "core/check.h"
 
-namespace ttlab {
+namespace ttlab::sim {
+
+std::string defaultModelsDir() { return TTLAB_MODELS_DIR; }
 namespace {
 
 constexpr const char* kArmPrefix[2] = {"a_", "b_"};
@@ -416,4 +418,4 @@ int World::warningCount() const {
   return n;
 }
 
-}  // namespace ttlab
+}  // namespace ttlab::sim

@@ -1,5 +1,5 @@
 // The simulated table tennis lab: models/scene.xml loaded into MuJoCo 2.2.2, with the ball's
-// aerodynamics and its impacts handled by core/ball_physics.h on top of MuJoCo's rigid-body step.
+// aerodynamics and its impacts handled by core/ball/ball_physics.h on top of MuJoCo's rigid-body step.
 //
 // Frames and units: SI; world frame W of models/README.md (origin on the floor below the table
 // centre, x along the net, y along the table, z up; playing surface at z = 0.76 m). Arm 0 ("a")
@@ -28,15 +28,18 @@
 #include <string>
 #include <vector>
 
-#include "core/ball_physics.h"
+#include "core/ball/ball_physics.h"
 
-namespace ttlab {
+namespace ttlab::sim {
 
 inline constexpr int kArmDofs = 7;
 using ArmVector = Eigen::Matrix<double, kArmDofs, 1>;
 
+// The checkout's models/ folder (scene.xml and its includes), fixed at build time.
+std::string defaultModelsDir();
+
 struct WorldConfig {
-  std::string models_dir = TTLAB_MODELS_DIR;  // directory holding scene.xml and its includes
+  std::string models_dir = defaultModelsDir();  // directory holding scene.xml and its includes
   // If non-empty, the complete text of a <mujoco> file that replaces models/cameras.xml (served
   // through MuJoCo's virtual file system), e.g. a generated rig of 8, 15 or 30 cameras.
   std::string cameras_mjcf;
@@ -167,4 +170,4 @@ class World {
   double step_start_time_ = 0.0;
 };
 
-}  // namespace ttlab
+}  // namespace ttlab::sim

@@ -2,7 +2,7 @@
 //   BM_TvaePredict/30   30 samples + mean/cov of the future from 30 observations (thesis-size
 //                       TVAE: T = 200 steps, 256 hidden units, 32 latent dimensions; untrained
 //                       weights cost the same as trained ones)
-//   BM_TvaePredictResidual/30  the same with the residual output (core/nn/tvae.h: constant-
+//   BM_TvaePredictResidual/30  the same with the residual output (core/forecast/nn/tvae.h: constant-
 //                       velocity fit of the newest 30 observations + 7 more inputs)
 //   BM_TvaePredictConfigured/30  the TVAE of configs/fig_4_3.yaml: residual output on the
 //                       drag + bounce baseline (an RK4 flight over the horizon), 2 hidden layers
@@ -11,10 +11,10 @@
 //   BM_EkfUpdate        one EKF predict + gated update at 180 Hz
 #include <benchmark/benchmark.h>
 
-#include "core/ekf_forecaster.h"
-#include "core/nn/nn_training.h"
-#include "core/nn/tvae.h"
-#include "core/physics_forecaster.h"
+#include "core/forecast/ekf_forecaster.h"
+#include "core/forecast/nn/nn_training.h"
+#include "core/forecast/nn/tvae.h"
+#include "core/forecast/physics_forecaster.h"
 #include "core/random.h"
 
 namespace ttlab {

@@ -5,7 +5,7 @@
 // the ball) for a gun ball seen from its launch for 40 frames (0.22 s at 180 Hz, mid-flight),
 // with the striking ProMP trained from 8 teacher strokes (8 RBFs + 2 polynomial terms per joint,
 // KD = 70). Budget: one 180 Hz camera period, 5.5 ms, on one core. Forecasters
-// (experiments/policy_forecasters.h, as configs/ball_models.yaml builds them): 0 = physics,
+// (experiments/lab/policy_forecasters.h, as configs/ball_models.yaml builds them): 0 = physics,
 // 1 = EKF, 2 = ball ProMP (80 recorded gun flights, 20 RBFs + 2 polynomial terms over 2 s), 3 = TVAE (T = 361, 128 hidden, K = 16, 30
 // decoder samples per forecast; trained here on 200 recorded flights for 20 epochs: the cost of a
 // forecast does not depend on how well the weights are trained, and a short training keeps the
@@ -17,11 +17,11 @@
 #include <random>
 #include <vector>
 
-#include "core/nn/nn_training.h"
-#include "core/promp_learning.h"
-#include "core/wam_kinematics.h"
+#include "core/forecast/nn/nn_training.h"
+#include "core/promp/promp_learning.h"
+#include "core/kinematics/wam_kinematics.h"
 #include "policies/promp_policy.h"
-#include "experiments/policy_forecasters.h"
+#include "experiments/lab/policy_forecasters.h"
 #include "policies/teacher_policy.h"
 
 namespace ttlab {
@@ -35,19 +35,19 @@ BallState launch(std::mt19937_64& rng) {
   return b;
 }
 
-std::shared_ptr<const StrikingModel> model() {
+std::shared_ptr<const policies::StrikingModel> model() {
   std::mt19937_64 rng(11);
-  const TeacherConfig config;
+  const policies::TeacherConfig config;
   std::vector<Demonstration> demos;
   while (demos.size() < 8) {
-    RobotState robot;
+    policies::RobotState robot;
     robot.q_rad = config.q_ready_rad;
-    const std::optional<TeacherStroke> s = planTeacherStroke(config, launch(rng), 0.0, robot, rng);
+    const std::optional<policies::TeacherStroke> s = policies::planTeacherStroke(config, launch(rng), 0.0, robot, rng);
     if (!s) continue;
     const int n = static_cast<int>((s->hit.t_s + config.follow_s - s->t_start_s) / 0.002) + 1;
     Demonstration d;
     d.t_s.resize(n);
-    d.y.resize(n, kRobotDofs);
+    d.y.resize(n, policies::kRobotDofs);
     for (int k = 0; k < n; ++k) {
       d.t_s(k) = s->t_start_s + k * 0.002;
       d.y.row(k) = s->trajectory.at(d.t_s(k)).q_rad.transpose();
@@ -57,7 +57,7 @@ std::shared_ptr<const StrikingModel> model() {
   BasisConfig basis;
   basis.num_rbf = 8;
   basis.rbf_width = 0.1;
-  return std::make_shared<const StrikingModel>(
+  return std::make_shared<const policies::StrikingModel>(
       learnProMP(BasisFunctions(basis), demos),
       std::make_shared<const WamKinematics>(config.arm.kinematics));
 }
@@ -79,17 +79,17 @@ experiments::PolicyForecasterSetup forecasterSetup(int kind) {
 }
 
 void BM_ReplanCycle(benchmark::State& state) {
-  static const std::shared_ptr<const StrikingModel> striking = model();
-  const EpisodeConfig episode;
+  static const std::shared_ptr<const policies::StrikingModel> striking = model();
+  const sim::EpisodeConfig episode;
   const experiments::GeometricVisionModel vision{0.005, 0.0, 0.0};
   const std::shared_ptr<const BallForecaster> forecaster =
       experiments::makePolicyForecaster(forecasterSetup(state.range(0)), episode, vision);
   // Training may use more threads; a cycle is timed on one.
   nn::setTorchThreads(1);
-  ProMPPolicyConfig config;
+  policies::ProMPPolicyConfig config;
   config.durations_s = {0.6, 0.65, 0.7};
   config.t0_horizon_s = 0.6;
-  ProMPPolicy policy(striking, forecaster, config, 1);
+  policies::ProMPPolicy policy(striking, forecaster, config, 1);
   const SampledTrajectory flight =
       experiments::recordGunFlights(episode, vision, 1, 0.3, 0.6, 3).front();
   std::vector<BallObservation> obs;
@@ -99,11 +99,11 @@ void BM_ReplanCycle(benchmark::State& state) {
     o.p_WBall_m = flight.p_WBall_m[k];
     obs.push_back(o);
   }
-  RobotState robot;
+  policies::RobotState robot;
   robot.t_s = obs.back().t_s;
   robot.q_rad = striking->initialState();
   for (auto _ : state) {
-    const HitPlan& plan = policy.replan(robot.t_s, obs, robot);
+    const policies::HitPlan& plan = policy.replan(robot.t_s, obs, robot);
     benchmark::DoNotOptimize(plan.log_likelihood);
   }
   if (!policy.plan().valid) state.SkipWithError("no valid plan");

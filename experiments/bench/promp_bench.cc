@@ -13,10 +13,10 @@
 #include <random>
 
 #include "core/gaussian.h"
-#include "core/promp.h"
-#include "core/task_space.h"
-#include "core/wam_kinematics.h"
-#include "experiments/promp_experiments.h"
+#include "core/promp/promp.h"
+#include "core/promp/promp_task_space.h"
+#include "core/kinematics/wam_kinematics.h"
+#include "experiments/lab/synthetic_promp.h"
 
 namespace ttlab {
 namespace {

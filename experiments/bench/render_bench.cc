@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "sim/renderer.h"
+#include "sim/world.h"
 
 namespace {
 
@@ -30,7 +31,7 @@ struct Scene {
     char error[1000] = "";
     const char* override_path = std::getenv("TTLAB_SCENE");
     const std::string path =
-        override_path ? override_path : std::string(TTLAB_SOURCE_DIR) + "/models/scene.xml";
+        override_path ? override_path : ttlab::sim::defaultModelsDir() + "/scene.xml";
     model = mj_loadXML(path.c_str(), nullptr, error, sizeof(error));
     if (!model) throw std::runtime_error("render_bench: " + path + ": " + error);
     data = mj_makeData(model);
@@ -58,7 +59,7 @@ double processCpuSeconds() {
 void renderCameras(benchmark::State& state, ttlab::sim::RenderOptions options) {
   Scene& lab = scene();
   ttlab::sim::Renderer renderer(lab.model, options);
-  std::vector<ttlab::sim::CameraFrame> frames;
+  std::vector<ttlab::sim::CameraImage> frames;
   renderer.render(lab.data, frames);  // warm-up: first-use compilation of llvmpipe's shaders
   const double cpu_start_s = processCpuSeconds();
   for (auto _ : state) {

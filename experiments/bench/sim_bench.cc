@@ -15,12 +15,12 @@ namespace ttlab {
 namespace {
 
 void BM_StepScene(benchmark::State& state) {
-  WorldConfig config;
+  sim::WorldConfig config;
   config.timestep_s = static_cast<double>(state.range(0)) * 1e-6;
   const bool controlled = state.range(1) != 0;
-  World world(config);
-  ArmController a(world, 0), b(world, 1);
-  DesiredJoints hold_a, hold_b;
+  sim::World world(config);
+  sim::ArmController a(world, 0), b(world, 1);
+  sim::DesiredJoints hold_a, hold_b;
   hold_a.q_rad = world.homeQ(0);
   hold_b.q_rad = world.homeQ(1);
   const int steps_per_control = std::max(1, static_cast<int>(std::lround(0.002 / config.timestep_s)));
@@ -51,9 +51,9 @@ void BM_StepScene(benchmark::State& state) {
 BENCHMARK(BM_StepScene)->Args({1000, 0})->Args({1000, 1})->Args({2000, 1})->Unit(benchmark::kMicrosecond);
 
 void BM_GunEpisode(benchmark::State& state) {
-  EpisodeConfig config;
+  sim::EpisodeConfig config;
   config.world.timestep_s = static_cast<double>(state.range(0)) * 1e-6;
-  Episode episode(config);
+  sim::Episode episode(config);
   double simulated_s = 0.0;
   std::uint64_t trial = 0;
   for (auto _ : state) {

@@ -1,4 +1,4 @@
-// ttlab: the command-line front end. Subcommands register themselves (experiments/subcommand.h);
+// ttlab: the command-line front end. Subcommands register themselves (experiments/cli/subcommand.h);
 // this file only builds the CLI11 tree, dispatches, and maps errors to exit codes:
 // 0 success, 1 runtime failure, 2 bad config or bad arguments.
 #include <CLI/CLI.hpp>
@@ -7,8 +7,8 @@
 #include <map>
 #include <sstream>
 
-#include "experiments/config_tree.h"
-#include "experiments/subcommand.h"
+#include "experiments/harness/config_tree.h"
+#include "experiments/cli/subcommand.h"
 
 namespace {
 

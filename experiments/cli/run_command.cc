@@ -6,10 +6,10 @@
 #include <memory>
 
 #include "default_config.h"
-#include "experiments/atomic_file.h"
-#include "experiments/experiment.h"
-#include "experiments/harness.h"
-#include "experiments/subcommand.h"
+#include "experiments/harness/atomic_file.h"
+#include "experiments/harness/experiment.h"
+#include "experiments/harness/harness.h"
+#include "experiments/cli/subcommand.h"
 
 namespace ttlab::experiments {
 namespace {

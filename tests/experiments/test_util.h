@@ -16,7 +16,7 @@
 #include <string>
 #include <variant>
 
-#include "experiments/harness.h"
+#include "experiments/harness/harness.h"
 
 namespace ttlab::experiments::testing {
 

@@ -11,14 +11,14 @@
 #include <random>
 #include <vector>
 
-#include "core/ball_forecaster.h"
-#include "core/ball_physics.h"
-#include "core/promp_learning.h"
+#include "core/forecast/ball_forecaster.h"
+#include "core/ball/ball_physics.h"
+#include "core/promp/promp_learning.h"
 #include "policies/ball_observer.h"
 #include "policies/robot_interface.h"
 #include "policies/teacher_policy.h"
 
-namespace ttlab::testing_util {
+namespace ttlab::policies::testing_util {
 
 // Perfect tracking: the measured state is the desired one at the current time.
 class MockRobot final : public RobotInterface {
@@ -154,4 +154,4 @@ inline std::vector<Demonstration> teacherDemonstrations(int count, std::uint64_t
   return demos;
 }
 
-}  // namespace ttlab::testing_util
+}  // namespace ttlab::policies::testing_util

@@ -6,11 +6,11 @@
 
 #include <cmath>
 
-#include "core/physics_forecaster.h"
-#include "core/wam_kinematics.h"
+#include "core/forecast/physics_forecaster.h"
+#include "core/kinematics/wam_kinematics.h"
 #include "tests/policies/policy_test_util.h"
 
-namespace ttlab {
+namespace ttlab::policies {
 namespace {
 
 using testing_util::MockObserver;
@@ -188,4 +188,4 @@ TEST(ProMPPolicy, RejectsBadConfiguration) {
 }
 
 }  // namespace
-}  // namespace ttlab
+}  // namespace ttlab::policies

@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-namespace ttlab {
+namespace ttlab::policies {
 namespace {
 
 // q_j(t) = sin(t + j): smooth, with known derivatives.
@@ -65,4 +65,4 @@ TEST(JointTrajectory, RejectsBadInput) {
 }
 
 }  // namespace
-}  // namespace ttlab
+}  // namespace ttlab::policies

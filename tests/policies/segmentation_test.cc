@@ -10,7 +10,7 @@
 
 #include "policies/teacher_policy.h"
 
-namespace ttlab {
+namespace ttlab::policies {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -121,4 +121,4 @@ TEST(SegmentStroke, CutOffRecordingIsDiscarded) {
 }
 
 }  // namespace
-}  // namespace ttlab
+}  // namespace ttlab::policies

@@ -6,9 +6,9 @@
 
 #include <cmath>
 
-#include "core/wam_kinematics.h"
+#include "core/kinematics/wam_kinematics.h"
 
-namespace ttlab {
+namespace ttlab::policies {
 namespace {
 
 // A gun launch from the far end towards the arm at y < 0 that bounces on the arm's half.
@@ -195,4 +195,4 @@ TEST(PlanTeacherStroke, TrajectoryPutsTheRacketOnTheBallWithThePlannedVelocity) 
 }
 
 }  // namespace
-}  // namespace ttlab
+}  // namespace ttlab::policies

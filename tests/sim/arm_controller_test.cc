@@ -7,7 +7,7 @@
 
 #include "tests/sim/mujoco_fixture.h"
 
-namespace ttlab {
+namespace ttlab::sim {
 namespace {
 
 class ArmControllerTest : public MujocoTest {};
@@ -86,4 +86,4 @@ TEST_F(ArmControllerTest, ClipsTorquesAtTheLimitsAndSaysSo) {
 }
 
 }  // namespace
-}  // namespace ttlab
+}  // namespace ttlab::sim

@@ -6,7 +6,7 @@
 
 #include "core/random.h"
 
-namespace ttlab {
+namespace ttlab::sim {
 namespace {
 
 using Eigen::Vector3d;
@@ -87,4 +87,4 @@ TEST(BallGun, BadDistributionsAreNamed) {
 }
 
 }  // namespace
-}  // namespace ttlab
+}  // namespace ttlab::sim

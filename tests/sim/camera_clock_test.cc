@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-namespace ttlab {
+namespace ttlab::sim {
 namespace {
 
 TEST(FrameClock, OneFramePerPeriodAtTheStepThatCoversIt) {
@@ -43,4 +43,4 @@ TEST(LatencyQueue, ReleasesInOrderAfterTheLatency) {
 }
 
 }  // namespace
-}  // namespace ttlab
+}  // namespace ttlab::sim

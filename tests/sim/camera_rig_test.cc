@@ -243,7 +243,7 @@ TEST(CeilingRigTest, DefaultCamerasXmlIsTheGeneratedFourCameraRig) {
   // `ttlab rig --cameras 4 --out models` (rig.yaml there is not needed) if the defaults change.
   // The numbers are compared to 1e-12 (poses are O(1) m and unit vectors): builds with other
   // optimisation or FMA settings differ in the last printed digit, a changed rig by far more.
-  std::ifstream file(std::string(TTLAB_MODELS_DIR) + "/cameras.xml");
+  std::ifstream file(defaultModelsDir() + "/cameras.xml");
   ASSERT_TRUE(file.good());
   std::stringstream text;
   text << file.rdbuf();

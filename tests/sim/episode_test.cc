@@ -6,7 +6,7 @@
 #include "core/random.h"
 #include "tests/sim/mujoco_fixture.h"
 
-namespace ttlab {
+namespace ttlab::sim {
 namespace {
 
 class EpisodeTest : public MujocoTest {};
@@ -107,4 +107,4 @@ TEST_F(EpisodeTest, CameraFramesAreTimestampedAndCarryExactGroundTruth) {
 }
 
 }  // namespace
-}  // namespace ttlab
+}  // namespace ttlab::sim

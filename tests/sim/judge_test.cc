@@ -5,7 +5,7 @@
 
 #include "tests/sim/mujoco_fixture.h"
 
-namespace ttlab {
+namespace ttlab::sim {
 namespace {
 
 using Eigen::Vector3d;
@@ -82,4 +82,4 @@ TEST_F(JudgeTest, CountsRacketOnTableAndJointLimitFaults) {
 }
 
 }  // namespace
-}  // namespace ttlab
+}  // namespace ttlab::sim

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-namespace ttlab {
+namespace ttlab::sim {
 
 class MujocoTest : public ::testing::Test {
  protected:
@@ -30,4 +30,4 @@ class MujocoTest : public ::testing::Test {
   void (*previous_)(const char*) = nullptr;
 };
 
-}  // namespace ttlab
+}  // namespace ttlab::sim

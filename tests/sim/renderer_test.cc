@@ -130,10 +130,10 @@ TEST_F(RendererTest, BallCentroidMatchesPinholeProjection) {
   mujoco_detail.curve_stacks = 0;
   for (const RenderOptions& options : {RenderOptions{}, mujoco_detail}) {
     Renderer renderer(model_, options);
-    std::vector<CameraFrame> background;
+    std::vector<CameraImage> background;
     placeBall(kBallOutOfView);
     renderer.render(data_, background);
-    std::vector<CameraFrame> frames;
+    std::vector<CameraImage> frames;
     double max_error_px = 0.0;
     double sum_error_px = 0.0;
     int count = 0;
@@ -176,8 +176,8 @@ TEST_F(RendererTest, CoarsePlaneGridLooksNearlyTheSame) {
   Renderer coarse(model_, RenderOptions{}, {"cam0"});
   Renderer fine(model_, model_grid, {"cam0"});
   placeBall(Eigen::Vector3d(0.0, 0.0, 1.0));
-  std::vector<CameraFrame> coarse_frames;
-  std::vector<CameraFrame> fine_frames;
+  std::vector<CameraImage> coarse_frames;
+  std::vector<CameraImage> fine_frames;
   coarse.render(data_, coarse_frames);
   fine.render(data_, fine_frames);
   const RgbImage& a = coarse_frames[0].image;
@@ -214,9 +214,9 @@ TEST(RendererWorldTest, BallCentroidMatchesProjectionInTheLab) {
   world.forward();
   Renderer renderer(world.model(), RenderOptions{});
   ASSERT_EQ(renderer.numCameras(), 4);
-  std::vector<CameraFrame> background;
+  std::vector<CameraImage> background;
   renderer.render(world.data(), background);
-  std::vector<CameraFrame> frames;
+  std::vector<CameraImage> frames;
   double max_error_px = 0.0;
   for (double y : {-0.5, 0.0, 0.5}) {
     for (double x : {-0.4, 0.4}) {
@@ -244,7 +244,7 @@ TEST(RendererWorldTest, BallCentroidMatchesProjectionInTheLab) {
 
 TEST_F(RendererTest, RowsComeOutTopDown) {
   Renderer renderer(model_, RenderOptions{}, {"cam0"});
-  std::vector<CameraFrame> background;
+  std::vector<CameraImage> background;
   placeBall(kBallOutOfView);
   renderer.render(data_, background);
   // A point 0.5 m above the table centre lies along the camera's up direction from the optical
@@ -252,7 +252,7 @@ TEST_F(RendererTest, RowsComeOutTopDown) {
   const CameraModel camera = cameraFromModel(*model_, *data_, renderer.cameraIds()[0], 640, 480);
   const Eigen::Vector3d p_WBall(0.0, 0.0, 1.26);
   ASSERT_LT(projectPoint(camera, p_WBall).y(), 200.0);
-  std::vector<CameraFrame> frames;
+  std::vector<CameraImage> frames;
   placeBall(p_WBall);
   renderer.render(data_, frames);
   const Blob blob = ballBlob(frames[0].image, background[0].image);
@@ -266,8 +266,8 @@ TEST_F(RendererTest, TiledRenderingEqualsOneCameraAtATime) {
   Renderer tiled(model_, tiled_options);
   Renderer separate(model_, RenderOptions{});
   placeBall(Eigen::Vector3d(0.3, -0.2, 1.0));
-  std::vector<CameraFrame> tiled_frames;
-  std::vector<CameraFrame> separate_frames;
+  std::vector<CameraImage> tiled_frames;
+  std::vector<CameraImage> separate_frames;
   tiled.render(data_, tiled_frames);
   separate.render(data_, separate_frames);
   ASSERT_EQ(tiled_frames.size(), 4u);
@@ -288,7 +288,7 @@ TEST_F(RendererTest, FramesCarryTheSimulationTimeAndCameraNames) {
   Renderer renderer(model_, RenderOptions{});
   placeBall(Eigen::Vector3d(0.0, 0.0, 1.0));
   for (int i = 0; i < 7; ++i) mj_step(model_, data_);
-  std::vector<CameraFrame> frames;
+  std::vector<CameraImage> frames;
   renderer.render(data_, frames);
   ASSERT_EQ(frames.size(), 4u);
   for (int c = 0; c < 4; ++c) {
@@ -321,8 +321,8 @@ TEST_F(RendererTest, ShadowsAndMultisamplingChangeTheImage) {
   Renderer plain_renderer(model_, plain, {"cam0"});
   Renderer fancy_renderer(model_, fancy, {"cam0"});
   placeBall(Eigen::Vector3d(0.0, 0.0, 0.9));
-  std::vector<CameraFrame> plain_frames;
-  std::vector<CameraFrame> fancy_frames;
+  std::vector<CameraImage> plain_frames;
+  std::vector<CameraImage> fancy_frames;
   plain_renderer.render(data_, plain_frames);
   fancy_renderer.render(data_, fancy_frames);
   EXPECT_NE(plain_frames[0].image.rgb, fancy_frames[0].image.rgb);

@@ -11,10 +11,10 @@
 #include <sstream>
 
 #include "core/random.h"
-#include "core/wam_kinematics.h"
+#include "core/kinematics/wam_kinematics.h"
 #include "tests/sim/mujoco_fixture.h"
 
-namespace ttlab {
+namespace ttlab::sim {
 namespace {
 
 using Eigen::Vector3d;
@@ -96,8 +96,8 @@ TEST_F(WorldTest, BadConfigsAreNamed) {
 TEST_F(WorldTest, ArmBIsArmAMirrored) {
   // wam_b.xml must stay the same arm as wam_a.xml: line by line equal after the prefix swap,
   // apart from the header comment and the base pose.
-  std::istringstream a(readFile(std::string(TTLAB_MODELS_DIR) + "/wam_a.xml"));
-  std::istringstream b(readFile(std::string(TTLAB_MODELS_DIR) + "/wam_b.xml"));
+  std::istringstream a(readFile(defaultModelsDir() + "/wam_a.xml"));
+  std::istringstream b(readFile(defaultModelsDir() + "/wam_b.xml"));
   std::string la, lb;
   int compared = 0;
   bool in_header = true;
@@ -145,7 +145,7 @@ TEST_F(WorldTest, MujocoKinematicsMatchesTheDhTable) {
 }
 
 TEST_F(WorldTest, RacketPoseMatchesCoreWamKinematics) {
-  // The MJCF against core/wam_kinematics.h: same DH table, base from the model, racket offset
+  // The MJCF against core/kinematics/wam_kinematics.h: same DH table, base from the model, racket offset
   // from the model; MuJoCo's racket pose must equal core's forward kinematics.
   World world;
   std::mt19937_64 rng = makeRng(7, {2});
@@ -408,4 +408,4 @@ TEST_F(WorldTest, RacketHitsFollowTheImpulseModelWithoutTunnelling) {
 }
 
 }  // namespace
-}  // namespace ttlab
+}  // namespace ttlab::sim

@@ -1,0 +1,291 @@
+// Internal to core/nn (included only by the .cc files that already pay for LibTorch headers):
+// the model file format, position normalisation and small tensor helpers.
+//
+// Model file: a text header, then LibTorch's archive of the parameters.
+//   ttlab-nn-model 1
+//   kind <tvae|lstm>
+//   <key> <value>            one line per config field, written and read by the model
+//   payload <bytes> <fnv1a64 hex>
+//   <payload bytes>
+// A wrong magic, kind, truncated or altered payload, or parameter shapes that do not match the
+// header's config are std::runtime_error naming the path and what is wrong.
+#pragma once
+
+#include <torch/torch.h>
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <fstream>
+#include <map>
+#include <span>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "core/forecast/ball_forecaster.h"
+#include "core/check.h"
+#include "core/ball/trajectory_cleaning.h"
+
+namespace ttlab::nn::detail {
+
+inline std::uint64_t fnv1a64(const std::string& bytes) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (unsigned char c : bytes) {
+    h ^= c;
+    h *= 0x100000001b3ull;
+  }
+  return h;
+}
+
+using HeaderFields = std::vector<std::pair<std::string, std::string>>;
+
+// Header values that read back exactly: 17 significant digits; vectors as "x,y,z".
+inline std::string headerNumber(double v) {
+  std::ostringstream out;
+  out.precision(17);
+  out << v;
+  return out.str();
+}
+inline std::string headerVector3(const Eigen::Vector3d& v) {
+  return headerNumber(v.x()) + "," + headerNumber(v.y()) + "," + headerNumber(v.z());
+}
+
+inline void writeModelFile(const std::string& path, const std::string& kind,
+                           const HeaderFields& fields, const torch::nn::Module& module) {
+  torch::serialize::OutputArchive archive;
+  for (const auto& p : module.named_parameters()) archive.write(p.key(), p.value());
+  std::ostringstream payload_stream;
+  archive.save_to(payload_stream);
+  const std::string payload = payload_stream.str();
+  std::ostringstream out;
+  out << "ttlab-nn-model 1\nkind " << kind << "\n";
+  for (const auto& [k, v] : fields) out << k << " " << v << "\n";
+  out << "payload " << payload.size() << " " << std::hex << fnv1a64(payload) << "\n";
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream file(tmp, std::ios::binary | std::ios::trunc);
+    if (!file) throw std::runtime_error("cannot write model file " + path);
+    file << out.str() << payload;
+    if (!file) throw std::runtime_error("cannot write model file " + path);
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    throw std::runtime_error("cannot write model file " + path);
+  }
+}
+
+struct ModelFile {
+  std::string path;
+  std::map<std::string, std::string> fields;
+  std::string payload;
+
+  [[noreturn]] void fail(const std::string& what) const {
+    throw std::runtime_error("model file " + path + ": " + what);
+  }
+  const std::string& field(const std::string& key) const {
+    auto it = fields.find(key);
+    if (it == fields.end()) fail("header lacks '" + key + "'");
+    return it->second;
+  }
+  double number(const std::string& key) const {
+    const std::string& text = field(key);
+    try {
+      std::size_t used = 0;
+      const double v = std::stod(text, &used);
+      if (used != text.size()) throw std::invalid_argument(text);
+      return v;
+    } catch (const std::exception&) {
+      fail("header field '" + key + "' is not a number: \"" + text + "\"");
+    }
+  }
+  int integer(const std::string& key) const {
+    const double v = number(key);
+    if (v != static_cast<int>(v)) fail("header field '" + key + "' is not an integer");
+    return static_cast<int>(v);
+  }
+  // A headerVector3 field: three finite comma-separated numbers.
+  Eigen::Vector3d vector3(const std::string& key) const {
+    std::istringstream in(field(key));
+    Eigen::Vector3d v;
+    char c1 = 0, c2 = 0;
+    in >> v.x() >> c1 >> v.y() >> c2 >> v.z();
+    if (!in || c1 != ',' || c2 != ',' || !v.allFinite()) {
+      fail("header field '" + key + "' is not three comma-separated numbers");
+    }
+    return v;
+  }
+};
+
+inline ModelFile readModelFile(const std::string& path, const std::string& expected_kind) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) throw std::runtime_error("model file " + path + ": cannot open");
+  ModelFile m;
+  m.path = path;
+  std::string line;
+  if (!std::getline(file, line) || line != "ttlab-nn-model 1") {
+    m.fail("not a ttlab model file (first line is not \"ttlab-nn-model 1\")");
+  }
+  std::size_t payload_bytes = 0;
+  std::uint64_t payload_hash = 0;
+  bool have_payload = false;
+  while (std::getline(file, line)) {
+    const auto space = line.find(' ');
+    if (space == std::string::npos) m.fail("malformed header line \"" + line + "\"");
+    const std::string key = line.substr(0, space);
+    const std::string value = line.substr(space + 1);
+    if (key == "payload") {
+      std::istringstream in(value);
+      in >> payload_bytes >> std::hex >> payload_hash;
+      if (!in) m.fail("malformed payload line \"" + line + "\"");
+      have_payload = true;
+      break;
+    }
+    m.fields[key] = value;
+  }
+  if (!have_payload) m.fail("truncated header (no payload line)");
+  const std::string& kind = m.field("kind");
+  if (kind != expected_kind) {
+    m.fail("holds a '" + kind + "' model, expected '" + expected_kind + "'");
+  }
+  m.payload.assign(std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>());
+  if (m.payload.size() != payload_bytes) {
+    m.fail("payload has " + std::to_string(m.payload.size()) + " bytes, header says " +
+           std::to_string(payload_bytes) + " (truncated or corrupt)");
+  }
+  if (fnv1a64(m.payload) != payload_hash) m.fail("payload checksum mismatch (corrupt file)");
+  return m;
+}
+
+// Copies the archived parameters into `module`, which was built from the header's config.
+inline void loadParameters(const ModelFile& file, torch::nn::Module* module) {
+  torch::serialize::InputArchive archive;
+  try {
+    archive.load_from(file.payload.data(), file.payload.size());
+  } catch (const c10::Error& e) {
+    file.fail(std::string("cannot parse parameter archive: ") + e.what_without_backtrace());
+  }
+  torch::NoGradGuard no_grad;
+  for (auto& p : module->named_parameters()) {
+    torch::Tensor stored;
+    try {
+      archive.read(p.key(), stored);
+    } catch (const c10::Error&) {
+      file.fail("parameter '" + p.key() + "' is missing (model does not match its header)");
+    }
+    if (stored.sizes() != p.value().sizes()) {
+      std::ostringstream msg;
+      msg << "parameter '" << p.key() << "' has shape " << stored.sizes() << ", the header's "
+          << "config needs " << p.value().sizes();
+      file.fail(msg.str());
+    }
+    p.value().copy_(stored);
+  }
+}
+
+// Per-axis affine map between metres and the networks' normalised units.
+struct Normalizer {
+  Eigen::Vector3d offset_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d scale_m = Eigen::Vector3d::Ones();
+  Eigen::Vector3d lo = -Eigen::Vector3d::Ones();  // bounding box of the data, normalised
+  Eigen::Vector3d hi = Eigen::Vector3d::Ones();
+
+  Eigen::Vector3d toNet(const Eigen::Vector3d& p_m) const {
+    return (p_m - offset_m).cwiseQuotient(scale_m);
+  }
+  Eigen::Vector3d toMetres(const Eigen::Vector3d& u) const {
+    return u.cwiseProduct(scale_m) + offset_m;
+  }
+
+  static Normalizer fit(std::span<const SampledTrajectory> data) {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero(), sum2 = Eigen::Vector3d::Zero();
+    Eigen::Vector3d lo_m = Eigen::Vector3d::Constant(1e300), hi_m = -lo_m;
+    double n = 0;
+    for (const auto& traj : data) {
+      for (const auto& p : traj.p_WBall_m) {
+        if (!p.allFinite()) continue;
+        sum += p;
+        sum2 += p.cwiseProduct(p);
+        lo_m = lo_m.cwiseMin(p);
+        hi_m = hi_m.cwiseMax(p);
+        n += 1;
+      }
+    }
+    if (n < 2) throw std::invalid_argument("Normalizer::fit: fewer than 2 valid positions");
+    Normalizer z;
+    z.offset_m = sum / n;
+    const Eigen::Vector3d var = sum2 / n - z.offset_m.cwiseProduct(z.offset_m);
+    // A flat axis (all data in one plane) would divide by zero: keep at least 1 cm of scale.
+    z.scale_m = var.cwiseMax(0.0).cwiseSqrt().cwiseMax(0.01);
+    z.lo = z.toNet(lo_m);
+    z.hi = z.toNet(hi_m);
+    return z;
+  }
+
+  void write(HeaderFields* fields) const {
+    fields->emplace_back("norm_offset_m", headerVector3(offset_m));
+    fields->emplace_back("norm_scale_m", headerVector3(scale_m));
+    fields->emplace_back("norm_lo", headerVector3(lo));
+    fields->emplace_back("norm_hi", headerVector3(hi));
+  }
+  static Normalizer read(const ModelFile& file) {
+    Normalizer z;
+    z.offset_m = file.vector3("norm_offset_m");
+    z.scale_m = file.vector3("norm_scale_m");
+    if ((z.scale_m.array() <= 0).any()) file.fail("norm_scale_m must be positive");
+    z.lo = file.vector3("norm_lo");
+    z.hi = file.vector3("norm_hi");
+    return z;
+  }
+};
+
+// Deep copy of a module's parameter values (for keeping the best epoch).
+inline std::vector<torch::Tensor> snapshotParameters(const torch::nn::Module& module) {
+  std::vector<torch::Tensor> out;
+  for (const auto& p : module.parameters()) out.push_back(p.detach().clone());
+  return out;
+}
+inline void restoreParameters(const std::vector<torch::Tensor>& values, torch::nn::Module* module) {
+  torch::NoGradGuard no_grad;
+  auto params = module->parameters();
+  for (std::size_t i = 0; i < params.size(); ++i) params[i].copy_(values[i]);
+}
+
+// Standard normal draws from a seeded std generator into a float tensor.
+inline torch::Tensor normalTensor(std::vector<std::int64_t> shape, std::mt19937_64& rng) {
+  torch::Tensor t = torch::empty(shape, torch::kFloat32);
+  std::normal_distribution<float> normal(0.0f, 1.0f);
+  float* data = t.data_ptr<float>();
+  for (std::int64_t i = 0; i < t.numel(); ++i) data[i] = normal(rng);
+  return t;
+}
+
+// The training trajectories cleaned as NnTrainOptions::clean_outliers_m says; empty when it is 0
+// (train on `data` as it is). std::invalid_argument naming `where` if it is negative.
+inline std::vector<SampledTrajectory> cleanedTrainingSet(std::span<const SampledTrajectory> data,
+                                                         double clean_outliers_m,
+                                                         const char* where) {
+  TTLAB_CHECK(clean_outliers_m >= 0, where, "clean_outliers_m = ", clean_outliers_m,
+              ", expected >= 0 (0 = off)");
+  std::vector<SampledTrajectory> out;
+  if (clean_outliers_m == 0.0) return out;
+  TrajectoryCleaningOptions options;
+  options.max_residual_m = clean_outliers_m;
+  out.reserve(data.size());
+  for (const SampledTrajectory& t : data) out.push_back(withoutOutliers(t, options));
+  return out;
+}
+
+// Seeded split of [0, n) into (train, validation) index lists.
+inline std::pair<std::vector<int>, std::vector<int>> splitIndices(int n, double validation_fraction,
+                                                                  std::mt19937_64& rng) {
+  std::vector<int> idx(n);
+  for (int i = 0; i < n; ++i) idx[i] = i;
+  std::shuffle(idx.begin(), idx.end(), rng);
+  int n_val = static_cast<int>(std::lround(validation_fraction * n));
+  if (validation_fraction > 0 && n_val == 0 && n >= 2) n_val = 1;
+  std::vector<int> val(idx.begin(), idx.begin() + n_val);
+  std::vector<int> train(idx.begin() + n_val, idx.end());
+  return {train, val};
+}
+
+}  // namespace ttlab::nn::detail

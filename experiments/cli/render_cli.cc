@@ -1,0 +1,298 @@
+// `ttlab render CONFIG.yaml --out DIR`: renders one episode from every ceiling camera so that a
+// person can look at what happened, and `ttlab rig --cameras N --out DIR`: writes a generated
+// ceiling rig as an MJCF include file and a vision rig YAML.
+//
+// render writes to DIR:
+//   png/<camera>_<frame>.png   every `output.png_every`-th frame of every camera (frame 0 first)
+//   frames.csv                 frame, t_s (capture instant), shown_s (simulation time of the state
+//                              drawn, < one step later), camera, png
+//   episode.mp4                all frames of all cameras tiled into one picture (OpenCV
+//                              VideoWriter, fourcc mp4v), played at output.video_fps
+//   cameras.xml                the cameras that were rendered (MJCF include, sim/camera_rig.h)
+//   rig.yaml                   their calibration: K, X_WC and the exact P (vision/rig_yaml.h)
+// Config keys (all checked strictly; see configs/render_demo.yaml):
+//   models_dir, timestep_s, seed, cameras, duration_s, frame_rate_hz, image{...}, ball{...},
+//   output{...}
+// The episode is sim/episode.h's: the gun serves robot a with a launch drawn from `seed`, both arms
+// hold their postures; an optional `ball` section replaces the launch state at t = 0.
+#include <CLI/CLI.hpp>
+#include <mujoco/mujoco.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <random>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "experiments/harness/atomic_file.h"
+#include "experiments/harness/config_tree.h"
+#include "experiments/harness/csv.h"
+#include "experiments/harness/params.h"
+#include "experiments/cli/subcommand.h"
+#include "sim/camera_rig.h"
+#include "core/random.h"
+#include "sim/episode.h"
+#include "sim/renderer.h"
+#include "sim/world.h"
+#include "vision/camera.h"
+#include "vision/rig_yaml.h"
+
+namespace ttlab::experiments {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct RenderJob {
+  std::string models_dir;
+  double timestep_s = 0.001;
+  std::uint64_t seed = 1;  // draws the gun's launch
+  int num_cameras = 4;  // 0: the scene's own cameras (models/cameras.xml)
+  double duration_s = 1.0;
+  double frame_rate_hz = 180.0;
+  sim::RenderOptions render;
+  std::optional<BallState> ball;  // if set, replaces the gun's launch state at t = 0
+  int png_every = 18;
+  bool video = true;
+  double video_fps = 30.0;
+};
+
+Eigen::Vector3d vector3(const Params& params, std::string_view key, const Eigen::Vector3d& fallback) {
+  const std::vector<double> values =
+      params.numbers(key, std::vector<double>{fallback.x(), fallback.y(), fallback.z()});
+  if (values.size() != 3) params.fail(key, "expected a list of 3 numbers");
+  return Eigen::Vector3d(values[0], values[1], values[2]);
+}
+
+RenderJob readJob(const std::string& config_path) {
+  const ConfigValue root = loadYamlFile(config_path);
+  const Params params(root, "");
+  RenderJob job;
+  job.models_dir = params.path("models_dir", sim::defaultModelsDir());
+  job.timestep_s = params.number("timestep_s", 0.001, 1e-5, 0.01);
+  job.seed = static_cast<std::uint64_t>(params.integer("seed", 1, 0));
+  job.num_cameras = static_cast<int>(params.integer("cameras", 4, 0, 100));
+  job.duration_s = params.number("duration_s", 1.0, 0.0, 60.0);
+  job.frame_rate_hz = params.number("frame_rate_hz", 180.0, 1.0, 10000.0);
+  const Params image = params.section("image");
+  job.render.width_px = static_cast<int>(image.integer("width_px", 640, 16, 4096));
+  job.render.height_px = static_cast<int>(image.integer("height_px", 480, 16, 4096));
+  job.render.shadows = image.boolean("shadows", false);
+  job.render.reflections = image.boolean("reflections", false);
+  job.render.msaa_samples = static_cast<int>(image.integer("msaa_samples", 0, 0, 16));
+  if (params.has("ball")) {
+    const Params ball = params.section("ball");
+    BallState state;
+    state.p_W = vector3(ball, "position_m", Eigen::Vector3d(0.0, 1.6, 1.0));
+    state.v_W = vector3(ball, "velocity_mps", Eigen::Vector3d(0.0, -5.5, 1.0));
+    state.w_W = vector3(ball, "spin_radps", Eigen::Vector3d::Zero());
+    job.ball = state;
+  }
+  const Params output = params.section("output");
+  job.png_every = static_cast<int>(output.integer("png_every", 18, 0, 1000000));
+  job.video = output.boolean("video", true);
+  job.video_fps = output.number("video_fps", 30.0, 1.0, 1000.0);
+  rejectUnreadKeys(root, "");
+  return job;
+}
+
+// The vision library's camera for a MuJoCo camera: same intrinsics, pose in the vision frame.
+vision::Camera toVisionCamera(const sim::CameraModel& camera) {
+  const Eigen::Matrix3d K = sim::intrinsicMatrix(camera.fovy_deg, camera.width_px, camera.height_px);
+  vision::Intrinsics intrinsics;
+  intrinsics.fx_px = K(0, 0);
+  intrinsics.fy_px = K(1, 1);
+  intrinsics.cx_px = K(0, 2);
+  intrinsics.cy_px = K(1, 2);
+  intrinsics.width_px = camera.width_px;
+  intrinsics.height_px = camera.height_px;
+  Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();
+  X_WC.linear() = camera.R_WC;
+  X_WC.translation() = camera.p_WC;
+  return vision::Camera(camera.name, intrinsics, vision::cameraFromOpenGlPose(X_WC));
+}
+
+// Writes DIR/cameras.xml and DIR/rig.yaml for `cameras`.
+void writeRigFiles(const std::vector<sim::CameraModel>& cameras, const std::string& out_dir) {
+  writeFileAtomically((fs::path(out_dir) / "cameras.xml").string(), sim::rigToMjcf(cameras));
+  vision::CameraRig rig;
+  for (const sim::CameraModel& camera : cameras) rig.cameras.push_back(toVisionCamera(camera));
+  vision::writeRigYaml(rig, (fs::path(out_dir) / "rig.yaml").string());
+}
+
+cv::Mat toBgr(const sim::RgbImage& image) {
+  const cv::Mat rgb(image.height_px, image.width_px, CV_8UC3,
+                    const_cast<std::uint8_t*>(image.rgb.data()));
+  cv::Mat bgr;
+  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+  return bgr;
+}
+
+// Every camera's frame in a grid, scaled so the picture is at most 1280 px wide, labelled with
+// the camera name and the simulation time.
+class Mosaic {
+ public:
+  Mosaic(int num_cameras, int width_px, int height_px) {
+    columns_ = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(num_cameras))));
+    rows_ = (num_cameras + columns_ - 1) / columns_;
+    scale_ = std::min(1.0, 1280.0 / (columns_ * width_px));
+    // Even sizes: the MPEG-4 encoder rejects odd ones.
+    tile_width_px_ = 2 * static_cast<int>(std::lround(0.5 * width_px * scale_));
+    tile_height_px_ = 2 * static_cast<int>(std::lround(0.5 * height_px * scale_));
+    picture_ = cv::Mat::zeros(rows_ * tile_height_px_, columns_ * tile_width_px_, CV_8UC3);
+  }
+  cv::Size size() const { return picture_.size(); }
+
+  const cv::Mat& compose(const std::vector<sim::CameraImage>& frames) {
+    for (std::size_t i = 0; i < frames.size(); ++i) {
+      const cv::Rect tile((i % columns_) * tile_width_px_, (i / columns_) * tile_height_px_,
+                          tile_width_px_, tile_height_px_);
+      cv::resize(toBgr(frames[i].image), picture_(tile), tile.size(), 0, 0, cv::INTER_AREA);
+      char label[128];
+      std::snprintf(label, sizeof(label), "%s  t = %.4f s", frames[i].camera_name.c_str(),
+                    frames[i].time_s);
+      cv::putText(picture_, label, cv::Point(tile.x + 8, tile.y + 20), cv::FONT_HERSHEY_SIMPLEX,
+                  0.5, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+    }
+    return picture_;
+  }
+
+ private:
+  int columns_ = 1;
+  int rows_ = 1;
+  double scale_ = 1.0;
+  int tile_width_px_ = 0;
+  int tile_height_px_ = 0;
+  cv::Mat picture_;
+};
+
+int renderEpisode(const std::string& config_path, const std::string& out_dir) {
+  const RenderJob job = readJob(config_path);
+  std::string cameras_mjcf;
+  if (job.num_cameras > 0) {
+    sim::CeilingRigOptions rig;
+    rig.num_cameras = job.num_cameras;
+    rig.width_px = job.render.width_px;
+    rig.height_px = job.render.height_px;
+    cameras_mjcf = sim::rigToMjcf(sim::makeCeilingRig(rig));
+  }
+  sim::EpisodeConfig episode_config;
+  episode_config.world.models_dir = job.models_dir;
+  episode_config.world.cameras_mjcf = cameras_mjcf;
+  episode_config.world.timestep_s = job.timestep_s;
+  episode_config.cameras.rate_hz = job.frame_rate_hz;
+  episode_config.max_duration_s = job.duration_s;
+  episode_config.stop_when_decided = false;
+  sim::Episode episode(episode_config);
+  std::mt19937_64 rng = makeRng(job.seed, {});
+  episode.reset(rng);
+  sim::World& world = episode.world();
+  if (job.ball) {
+    world.setBall(*job.ball);
+    world.forward();
+  }
+  const mjModel* model = world.model();
+
+  fs::create_directories(fs::path(out_dir) / "png");
+  sim::Renderer renderer(model, job.render);
+  std::vector<sim::CameraModel> cameras = sim::camerasFromModel(
+      *model, *world.data(), job.render.width_px, job.render.height_px);
+  std::vector<sim::CameraModel> rendered;
+  for (int id : renderer.cameraIds()) rendered.push_back(cameras[id]);
+  writeRigFiles(rendered, out_dir);
+
+  Mosaic mosaic(renderer.numCameras(), job.render.width_px, job.render.height_px);
+  cv::VideoWriter video;
+  const std::string video_path = (fs::path(out_dir) / "episode.mp4").string();
+  if (job.video) {
+    video.open(video_path, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), job.video_fps,
+               mosaic.size());
+    if (!video.isOpened()) throw std::runtime_error("ttlab render: cannot write " + video_path);
+  }
+
+  // The episode's camera clock picks the steps that show a frame (sim/camera_clock.h): frame k
+  // is captured at t_k = k / rate and shows the state at the end of the step covering t_k.
+  std::ostringstream frames_csv;
+  frames_csv << "frame,t_s,shown_s,camera,png\n";
+  std::vector<sim::CameraImage> frames;
+  int num_frames = 0;
+  episode.setFrameCallback([&](const sim::CameraFrame& clock_frame, const sim::World&) {
+    renderer.render(world.data(), frames);
+    ++num_frames;
+    const bool png = job.png_every > 0 && clock_frame.index % job.png_every == 0;
+    for (const sim::CameraImage& camera_frame : frames) {
+      std::string png_name;
+      if (png) {
+        char name[160];
+        std::snprintf(name, sizeof(name), "png/%s_%05ld.png", camera_frame.camera_name.c_str(),
+                      clock_frame.index);
+        png_name = name;
+        cv::imwrite((fs::path(out_dir) / png_name).string(), toBgr(camera_frame.image));
+      }
+      frames_csv << clock_frame.index << ',' << formatNumber(clock_frame.t_s) << ','
+                 << formatNumber(camera_frame.time_s) << ',' << csvEscape(camera_frame.camera_name)
+                 << ',' << png_name << '\n';
+    }
+    if (job.video) video.write(mosaic.compose(frames));
+  });
+  episode.run();
+  if (job.video) video.release();
+  writeFileAtomically((fs::path(out_dir) / "frames.csv").string(), frames_csv.str());
+  if (world.warningCount() > 0) {
+    std::fprintf(stderr, "ttlab render: MuJoCo raised %d warnings\n", world.warningCount());
+  }
+  std::printf("ttlab render: %d frames x %d cameras (%.3f s simulated) -> %s\n", num_frames,
+              renderer.numCameras(), world.time(), out_dir.c_str());
+  return 0;
+}
+
+struct RenderArgs {
+  std::string config;
+  std::string out;
+};
+
+TTLAB_REGISTER_SUBCOMMAND(
+    "render", "Render an episode from every camera: PNGs, frames.csv, an MP4 and the rig",
+    [](CLI::App& app) {
+      auto args = std::make_shared<RenderArgs>();
+      app.add_option("config", args->config, "Render config (YAML), e.g. configs/render_demo.yaml")
+          ->required();
+      app.add_option("--out", args->out, "Output folder")->required();
+      return [args] { return renderEpisode(args->config, args->out); };
+    });
+
+struct RigArgs {
+  int cameras = 4;
+  std::string out;
+};
+
+TTLAB_REGISTER_SUBCOMMAND(
+    "rig",
+    "Write a generated ceiling rig of N cameras: DIR/cameras.xml (MJCF include) and DIR/rig.yaml",
+    [](CLI::App& app) {
+      auto args = std::make_shared<RigArgs>();
+      app.add_option("--cameras", args->cameras, "Number of cameras")->check(CLI::Range(1, 1000));
+      app.add_option("--out", args->out, "Output folder")->required();
+      return [args] {
+        sim::CeilingRigOptions options;
+        options.num_cameras = args->cameras;
+        fs::create_directories(args->out);
+        writeRigFiles(sim::makeCeilingRig(options), args->out);
+        std::printf("ttlab rig: %d cameras -> %s/cameras.xml, rig.yaml\n", args->cameras,
+                    args->out.c_str());
+        return 0;
+      };
+    });
+
+}  // namespace
+}  // namespace ttlab::experiments

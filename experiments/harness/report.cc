@@ -1,0 +1,379 @@
+#include "experiments/harness/report.h"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "experiments/harness/atomic_file.h"
+#include "experiments/harness/params.h"
+
+namespace ttlab::experiments {
+
+namespace {
+
+bool endsWith(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+bool sameValue(const std::string& a, const std::string& b) {
+  double x = 0.0;
+  double y = 0.0;
+  if (parseNumber(a, &x) && parseNumber(b, &y)) return std::fabs(x - y) <= 1e-12 * (1.0 + std::fabs(x));
+  return a == b;
+}
+
+std::string shortNumber(const std::string& field) {
+  double x = 0.0;
+  if (!parseNumber(field, &x)) return field;
+  if (x == std::round(x) && std::fabs(x) < 1e9) {
+    std::ostringstream out;
+    out << static_cast<long long>(x);
+    return out.str();
+  }
+  char buffer[32];
+  std::snprintf(buffer, sizeof(buffer), "%.4g", x);
+  return buffer;
+}
+
+std::vector<std::string> matchKeys(const ConfigValue& reference,
+                                   const std::vector<std::string>& key_columns) {
+  std::vector<std::string> keys = key_columns;
+  if (const ConfigValue* extra = reference.find("match"); extra != nullptr && extra->isSequence()) {
+    for (const ConfigValue& k : extra->items()) keys.push_back(k.text());
+  }
+  return keys;
+}
+
+bool isMatchKey(const std::vector<std::string>& keys, const std::string& k) {
+  return std::find(keys.begin(), keys.end(), k) != keys.end();
+}
+
+std::string fieldOf(const std::vector<std::string>& columns, const std::vector<std::string>& fields,
+                    const std::string& name) {
+  for (std::size_t i = 0; i < columns.size(); ++i) {
+    if (columns[i] == name) return fields[i];
+  }
+  return "";
+}
+
+bool hasColumn(const std::vector<std::string>& columns, const std::string& name) {
+  return std::find(columns.begin(), columns.end(), name) != columns.end();
+}
+
+std::string quoteGnuplot(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+// Runs gnuplot on `script`; returns an error message or "".
+std::string runGnuplot(const std::string& script_path) {
+  const pid_t pid = ::fork();
+  if (pid < 0) return "cannot start gnuplot";
+  if (pid == 0) {
+    std::freopen("/dev/null", "w", stdout);
+    ::execlp("gnuplot", "gnuplot", script_path.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 127) {
+    return "gnuplot is not installed (apt-get install gnuplot-nox)";
+  }
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) return "gnuplot failed on " + script_path;
+  return "";
+}
+
+std::string scalarOr(const ConfigValue& plot, const std::string& key, const std::string& fallback) {
+  const ConfigValue* v = plot.find(key);
+  return v != nullptr && v->isScalar() ? v->text() : fallback;
+}
+
+std::string drawPlot(const ConfigValue& plot, const ReportInput& input, const std::string& out_dir,
+                     const std::vector<std::string>& match_keys) {
+  const std::string file = scalarOr(plot, "file", "");
+  const std::string x = scalarOr(plot, "x", "");
+  const std::string y = scalarOr(plot, "y", "");
+  if (file.empty() || x.empty() || y.empty()) return "a plot needs file, x and y";
+  for (const std::string& c : {x, y}) {
+    if (!hasColumn(input.columns, c)) {
+      return plot.where().str() + ": plots: " + file + ": no column '" + c + "' in results.csv";
+    }
+  }
+  std::vector<std::string> series;
+  if (const ConfigValue* s = plot.find("series"); s != nullptr) {
+    if (s->isScalar()) series.push_back(s->text());
+    for (const ConfigValue& item : s->items()) series.push_back(item.text());
+  }
+  for (const std::string& c : series) {
+    if (!hasColumn(input.columns, c)) {
+      return plot.where().str() + ": plots: " + file + ": no series column '" + c + "'";
+    }
+  }
+  const bool errorbars = scalarOr(plot, "errorbars", "true") == "true" &&
+                         hasColumn(input.columns, y + "_ci95_lo") &&
+                         hasColumn(input.columns, y + "_ci95_hi");
+  const std::string style = scalarOr(plot, "style", "linespoints");
+
+  // Group rows by series label, keeping first-appearance order.
+  std::vector<std::string> labels;
+  std::map<std::string, std::vector<std::vector<std::string>>> groups;
+  for (const auto& fields : input.rows) {
+    std::string label;
+    for (const std::string& c : series) {
+      label += (label.empty() ? "" : ", ") + c + "=" + fieldOf(input.columns, fields, c);
+    }
+    if (label.empty()) label = y;
+    if (!groups.count(label)) labels.push_back(label);
+    double yv = 0.0;
+    if (!parseNumber(fieldOf(input.columns, fields, y), &yv)) continue;
+    std::vector<std::string> point = {fieldOf(input.columns, fields, x),
+                                      fieldOf(input.columns, fields, y)};
+    if (errorbars) {
+      point.push_back(fieldOf(input.columns, fields, y + "_ci95_lo"));
+      point.push_back(fieldOf(input.columns, fields, y + "_ci95_hi"));
+    }
+    groups[label].push_back(point);
+  }
+  bool numeric_x = true;
+  for (const auto& [label, points] : groups) {
+    for (const auto& p : points) {
+      double v = 0.0;
+      numeric_x = numeric_x && parseNumber(p[0], &v);
+    }
+  }
+  // Reference points with the same series and x keys.
+  std::vector<std::string> ref_labels;
+  std::map<std::string, std::vector<std::pair<std::string, std::string>>> ref_points;
+  const bool show_reference = scalarOr(plot, "reference", "true") == "true";
+  if (show_reference && input.reference != nullptr) {
+    if (const ConfigValue* rows = input.reference->find("rows"); rows != nullptr) {
+      for (const ConfigValue& r : rows->items()) {
+        const ConfigValue* yv = r.find(y);
+        const ConfigValue* xv = r.find(x);
+        if (yv == nullptr || xv == nullptr) continue;
+        std::string label;
+        bool complete = true;
+        for (const std::string& c : series) {
+          const ConfigValue* sv = r.find(c);
+          if (sv == nullptr) {
+            complete = complete && !isMatchKey(match_keys, c);
+            continue;
+          }
+          label += (label.empty() ? "" : ", ") + c + "=" + sv->text();
+        }
+        if (!complete) continue;
+        label = "thesis" + (label.empty() ? std::string() : " " + label);
+        if (!ref_points.count(label)) ref_labels.push_back(label);
+        ref_points[label].emplace_back(xv->text(), yv->text());
+      }
+    }
+  }
+
+  const std::string stem = std::filesystem::path(file).stem().string();
+  std::string data;
+  std::string plot_cmd;
+  int block = 0;
+  const std::string data_path = out_dir + "/" + stem + ".dat";
+  auto sortByX = [&](auto& points) {
+    if (!numeric_x) return;
+    std::stable_sort(points.begin(), points.end(), [](const auto& a, const auto& b) {
+      double xa = 0.0;
+      double xb = 0.0;
+      parseNumber(a[0], &xa);
+      parseNumber(b[0], &xb);
+      return xa < xb;
+    });
+  };
+  const std::string gp_style = style == "boxes" ? "boxes" : style;
+  for (const std::string& label : labels) {
+    auto& points = groups[label];
+    if (points.empty()) continue;
+    sortByX(points);
+    for (const auto& p : points) {
+      for (std::size_t i = 0; i < p.size(); ++i) data += (i ? " " : "") + (p[i].empty() ? "NaN" : p[i]);
+      data += "\n";
+    }
+    data += "\n\n";
+    std::string using_cols = numeric_x ? "1:2" : "0:2:xtic(1)";
+    std::string with = gp_style;
+    if (errorbars && numeric_x && style != "boxes") {
+      using_cols = "1:2:3:4";
+      with = style == "points" ? "yerrorbars" : "yerrorlines";
+    }
+    plot_cmd += std::string(plot_cmd.empty() ? "plot " : ", ") + quoteGnuplot(data_path) +
+                " index " + std::to_string(block++) + " using " + using_cols + " with " + with +
+                " title " + quoteGnuplot(label);
+  }
+  for (const std::string& label : ref_labels) {
+    auto points = ref_points[label];
+    std::vector<std::vector<std::string>> rows;
+    for (auto& [px, py] : points) rows.push_back({px, py});
+    sortByX(rows);
+    double v = 0.0;
+    bool ok = numeric_x;
+    for (const auto& r : rows) ok = ok && parseNumber(r[0], &v) && parseNumber(r[1], &v);
+    if (!ok) continue;
+    for (const auto& r : rows) data += r[0] + " " + r[1] + "\n";
+    data += "\n\n";
+    plot_cmd += std::string(plot_cmd.empty() ? "plot " : ", ") + quoteGnuplot(data_path) +
+                " index " + std::to_string(block++) + " using 1:2 with linespoints dt 2 title " +
+                quoteGnuplot(label);
+  }
+  if (plot_cmd.empty()) return "plots: " + file + ": no finite values of " + y + " to draw";
+  writeFileAtomically(data_path, data);
+
+  const std::string png_tmp = out_dir + "/" + file + ".tmp.png";
+  std::ostringstream gp;
+  gp << "set terminal pngcairo size 960,640 noenhanced font 'Sans,11'\n";
+  gp << "set output " << quoteGnuplot(png_tmp) << "\n";
+  gp << "set title " << quoteGnuplot(scalarOr(plot, "title", input.title + ": " + y)) << "\n";
+  gp << "set xlabel " << quoteGnuplot(scalarOr(plot, "xlabel", x)) << "\n";
+  gp << "set ylabel " << quoteGnuplot(scalarOr(plot, "ylabel", y)) << "\n";
+  gp << "set grid\nset key outside right top\n";
+  if (style == "boxes") gp << "set style fill solid 0.5\nset boxwidth 0.9 relative\n";
+  if (scalarOr(plot, "logx", "false") == "true") gp << "set logscale x\n";
+  if (scalarOr(plot, "logy", "false") == "true") gp << "set logscale y\n";
+  gp << plot_cmd << "\n";
+  const std::string script_path = out_dir + "/" + stem + ".gp";
+  writeFileAtomically(script_path, gp.str());
+  const std::string error = runGnuplot(script_path);
+  if (!error.empty()) {
+    std::filesystem::remove(png_tmp);
+    return error;
+  }
+  std::filesystem::rename(png_tmp, out_dir + "/" + file);
+  return "";
+}
+
+}  // namespace
+
+std::vector<const ConfigValue*> matchingReferenceRows(const ConfigValue& reference,
+                                                      const std::vector<std::string>& columns,
+                                                      const std::vector<std::string>& fields,
+                                                      const std::vector<std::string>& key_columns) {
+  std::vector<const ConfigValue*> out;
+  const ConfigValue* rows = reference.find("rows");
+  if (rows == nullptr) return out;
+  const std::vector<std::string> keys = matchKeys(reference, key_columns);
+  for (const ConfigValue& r : rows->items()) {
+    bool match = true;
+    for (const auto& [k, v] : r.entries()) {
+      if (!isMatchKey(keys, k)) continue;
+      if (!hasColumn(columns, k) || !sameValue(v.toFlowString(), fieldOf(columns, fields, k))) {
+        match = false;
+        break;
+      }
+    }
+    if (match) out.push_back(&r);
+  }
+  return out;
+}
+
+std::vector<std::string> writeReport(const ReportInput& input, const std::string& out_dir) {
+  std::ostringstream md;
+  md << "# " << input.title << "\n\n";
+  if (!input.description.empty()) md << input.description << "\n\n";
+  md << "Config `" << input.config_source << "`, seed " << input.seed << ", " << input.trials
+     << " trials per cell, commit `" << input.git_commit << "`.\n";
+  md << "Intervals are 95%: Wilson for rates, Student t for means.\n\n";
+
+  // Which columns are shown: key columns, then each value with its interval folded in.
+  std::vector<std::string> shown;
+  for (const std::string& c : input.columns) {
+    if (endsWith(c, "_ci95_lo") || endsWith(c, "_ci95_hi")) continue;
+    if (endsWith(c, "_std") && hasColumn(input.columns, c.substr(0, c.size() - 4))) continue;
+    shown.push_back(c);
+  }
+  const std::vector<std::string> keys =
+      input.reference != nullptr ? matchKeys(*input.reference, input.key_columns)
+                                 : input.key_columns;
+  // Reference value columns, in first-appearance order.
+  std::vector<std::string> ref_columns;
+  if (input.reference != nullptr) {
+    if (const ConfigValue* rows = input.reference->find("rows"); rows != nullptr) {
+      for (const ConfigValue& r : rows->items()) {
+        for (const auto& [k, v] : r.entries()) {
+          if (isMatchKey(keys, k)) continue;
+          if (std::find(ref_columns.begin(), ref_columns.end(), k) == ref_columns.end()) {
+            ref_columns.push_back(k);
+          }
+        }
+      }
+    }
+    if (const ConfigValue* source = input.reference->find("source"); source != nullptr) {
+      md << "Reference (\"thesis\" columns): " << source->toFlowString() << "\n\n";
+    }
+  }
+  std::vector<std::string> header;
+  for (const std::string& c : shown) {
+    header.push_back(c);
+    if (std::find(ref_columns.begin(), ref_columns.end(), c) != ref_columns.end()) {
+      header.push_back("thesis " + c);
+    }
+  }
+  for (const std::string& c : ref_columns) {
+    if (!hasColumn(shown, c)) header.push_back("thesis " + c);
+  }
+  md << "|";
+  for (const std::string& h : header) md << " " << h << " |";
+  md << "\n|";
+  for (std::size_t i = 0; i < header.size(); ++i) md << "---|";
+  md << "\n";
+  for (const auto& fields : input.rows) {
+    std::vector<const ConfigValue*> refs;
+    if (input.reference != nullptr) {
+      refs = matchingReferenceRows(*input.reference, input.columns, fields, input.key_columns);
+    }
+    auto refValue = [&](const std::string& c) -> std::string {
+      for (const ConfigValue* r : refs) {
+        if (const ConfigValue* v = r->find(c); v != nullptr) return shortNumber(v->toFlowString());
+      }
+      return "";
+    };
+    md << "|";
+    for (const std::string& c : shown) {
+      std::string cell = shortNumber(fieldOf(input.columns, fields, c));
+      const std::string lo = fieldOf(input.columns, fields, c + "_ci95_lo");
+      const std::string hi = fieldOf(input.columns, fields, c + "_ci95_hi");
+      if (!lo.empty() && !hi.empty()) cell += " [" + shortNumber(lo) + ", " + shortNumber(hi) + "]";
+      md << " " << cell << " |";
+      if (std::find(ref_columns.begin(), ref_columns.end(), c) != ref_columns.end()) {
+        md << " " << refValue(c) << " |";
+      }
+    }
+    for (const std::string& c : ref_columns) {
+      if (!hasColumn(shown, c)) md << " " << refValue(c) << " |";
+    }
+    md << "\n";
+  }
+
+  std::vector<std::string> problems;
+  if (input.plots != nullptr && input.plots->isSequence()) {
+    md << "\n## Figures\n\n";
+    for (const ConfigValue& plot : input.plots->items()) {
+      const std::string problem = drawPlot(plot, input, out_dir, keys);
+      const std::string file = scalarOr(plot, "file", "");
+      if (problem.empty()) {
+        md << "![" << scalarOr(plot, "title", file) << "](" << file << ")\n\n";
+      } else {
+        md << "- " << file << ": not drawn: " << problem << "\n";
+        problems.push_back(file + ": " + problem);
+      }
+    }
+  }
+  writeFileAtomically(out_dir + "/REPORT.md", md.str());
+  return problems;
+}
+
+}  // namespace ttlab::experiments

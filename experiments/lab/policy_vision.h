@@ -1,0 +1,157 @@
+// The ball observer of the table-tennis runner: what the policy sees of the ball, frame by frame,
+// from the world's ceiling cameras (thesis sections 1.1, 3.2 and 4.4.4). Three modes:
+//
+//   truth_noise  the true ball centre at each camera frame + isotropic Gaussian noise noise_m,
+//                missing with probability miss_prob, replaced by a uniformly random point over
+//                the table (x +-0.8, y +-2, z 0.76-1.56 m) with probability outlier_prob (no cameras; the runner's original
+//                stand-in, kept for comparison and for recording demonstrations).
+//   geometric    at each 180 Hz frame the true ball centre is projected into every camera of the
+//                world's rig (sim/camera_rig.h); each camera that sees it reports the pixel +
+//                N(0, pixel_noise_px^2) noise, replaced by a uniformly random pixel with
+//                probability detection_outlier_prob (a camera that does not see it reports such a
+//                pixel with the same probability: vision/detection_sim.h), and each report is then
+//                dropped with probability detection_miss_prob. Consensus (vision/consensus.h)
+//                gives one 3D point or none.
+//   rendered     every camera is rendered with OSMesa (sim/renderer.h) at the frame; the trained
+//                5x5 unit + Algorithm 6 (vision/ball_detector.h) report at most one ball pixel per
+//                image; the same consensus.
+// In geometric and rendered mode the consensus points then pass core/ball/ball_tracker.h (gating by a
+// physics forecaster; `track: false` switches it off). The tracker holds frames while it
+// bootstraps a flight and releases them, in time order, when the track starts (positions it
+// accepted, NaN for the rest), so a released frame is never older than one released before it.
+// Every frame is released to the policy at (processing time + latency_s): the policy's
+// observation for a frame is the tracker's position or NaN (dropped, rejected or not seen).
+//
+// Rendered frames show the state at the end of the physics step that contains the frame time
+// (sim/camera_clock.h): up to one 1 ms step later than the frame's timestamp, i.e. up to ~1 cm
+// along the flight at 10 m/s. That offset is part of what the policy sees.
+//
+// Units SI, world frame W, pixels as in vision/camera.h. Optionally an observer writes an MP4 of
+// every camera, tiled at half resolution, with its detections circled (OpenCV VideoWriter, mp4v).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "core/forecast/ball_forecaster.h"
+#include "core/ball/ball_tracker.h"
+#include "policies/ball_observer.h"
+#include "sim/camera_clock.h"
+#include "vision/ball_classifier.h"
+#include "vision/ball_detector.h"
+#include "vision/consensus.h"
+
+namespace ttlab::sim {
+class World;
+}
+
+namespace ttlab::experiments {
+
+class Params;
+
+enum class VisionMode { kTruthNoise, kGeometric, kRendered };
+
+struct PolicyVisionConfig {
+  VisionMode mode = VisionMode::kTruthNoise;
+  double latency_s = 0.0;
+  // truth_noise
+  double noise_m = 0.005;
+  double miss_prob = 0.05;
+  double outlier_prob = 0.0;
+  // geometric (thesis 3.3.1: 1.3 px)
+  double pixel_noise_px = 1.3;
+  double detection_miss_prob = 0.0;
+  double detection_outlier_prob = 0.0;
+  // geometric and rendered
+  vision::ConsensusOptions consensus;
+  bool track = true;
+  BallTrackerConfig tracker;
+  // rendered: a detector file (vision/ball_classifier.h), or trained in prepare() from
+  // `train_frames` rendered frames of balls in the play volume (as configs/fig_3_4.yaml does)
+  std::string classifier_path;
+  int train_frames = 40;
+  vision::DetectorOptions detector;
+  // an MP4 of trial `video_trial` (-1: none) into the run's output directory
+  std::string video_file = "episode.mp4";
+  std::int64_t video_trial = -1;
+  double video_fps = 30.0;
+};
+
+// Reads the runner's `vision:` section. Every key is read in every mode (a key of another mode is
+// ignored, not an error), so that `--set params.vision.mode=...` works on any config.
+PolicyVisionConfig readPolicyVision(const Params& vision);
+const char* visionModeName(VisionMode mode);
+
+// What all observers of one cell share: the configuration and, in rendered mode, the detector.
+class PolicyVision {
+ public:
+  explicit PolicyVision(PolicyVisionConfig config);
+  // Rendered mode: loads or trains the detector (renders `train_frames` frames). Otherwise nothing.
+  void prepare(std::mt19937_64& rng);
+  const PolicyVisionConfig& config() const { return config_; }
+  const vision::BallClassifier& classifier() const { return classifier_; }
+  bool prepared() const { return prepared_; }
+
+ private:
+  PolicyVisionConfig config_;
+  vision::BallClassifier classifier_;
+  bool prepared_ = false;
+};
+
+// One episode's observer; feed it every camera frame (Episode::setFrameCallback) and the clock.
+class VisionObserver final : public policies::BallObserver {
+ public:
+  // `vision` must outlive the observer and, in rendered mode, be prepared. `video_path` empty: no
+  // video.
+  VisionObserver(const PolicyVision& vision, std::uint64_t seed, std::string video_path = "");
+  ~VisionObserver() override;
+  VisionObserver(const VisionObserver&) = delete;
+  VisionObserver& operator=(const VisionObserver&) = delete;
+
+  // `world` is the episode's world at the end of the step showing `frame`; rendered mode draws its
+  // state (mjv_updateScene reads, and for fixed cameras does not change, its mjData).
+  void onFrame(const sim::CameraFrame& frame, const sim::World& world);
+  void setNow(double now_s) { now_s_ = now_s; }
+  int poll(std::vector<BallObservation>* out) override;
+  // Every released observation so far, in release (= time) order.
+  const std::vector<BallObservation>& all() const { return all_; }
+
+  int frames() const { return frames_; }
+  // Released frames with a position, and the mean distance of those positions to the truth [m].
+  int positions() const { return positions_; }
+  double meanErrorM() const { return positions_ > 0 ? error_sum_m_ / positions_ : 0.0; }
+  // Released positions more than 10 cm from the truth (what the tracker must keep out).
+  int grossErrors() const { return gross_; }
+
+ private:
+  struct Pending {
+    BallObservation observation;
+    Eigen::Vector3d truth_W;
+  };
+  struct Cameras;  // rig, consensus, renderer, detector, video: built at the first frame
+  void release(const BallObservation& observation, const Eigen::Vector3d& truth_W,
+               double available_s);
+  BallObservation truthNoise(double t_s, const Eigen::Vector3d& truth_W);
+  BallObservation consensusFrame(const sim::CameraFrame& frame, const sim::World& world,
+                                 const Eigen::Vector3d& truth_W);
+  void track(const BallObservation& candidate, const Eigen::Vector3d& truth_W, double now_s);
+
+  const PolicyVision& vision_;
+  std::mt19937_64 rng_;
+  std::string video_path_;
+  std::unique_ptr<Cameras> cameras_;
+  std::unique_ptr<BallTracker> tracker_;
+  std::vector<Pending> pending_;
+  sim::LatencyQueue<BallObservation> queue_;
+  std::vector<BallObservation> all_;
+  double now_s_ = 0.0;
+  int frames_ = 0;
+  int positions_ = 0;
+  int gross_ = 0;
+  double error_sum_m_ = 0.0;
+};
+
+}  // namespace ttlab::experiments
