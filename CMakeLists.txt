@@ -186,5 +186,9 @@ ttlab_tests(sim_tests sim GLOBS tests/sim/*_test.cc LINKS ttlab_sim)
 ttlab_tests(policies_tests policies GLOBS tests/policies/*_test.cc LINKS ttlab_policies)
 add_dependencies(unit_tests core_tests nn_tests vision_tests sim_tests policies_tests)
 ttlab_tests(experiments_tests experiments GLOBS tests/experiments/*_test.cc
+            EXCLUDE "/tests/experiments/slurm/"
             LINKS "$<LINK_LIBRARY:WHOLE_ARCHIVE,ttlab_runners>" ttlab_lab ttlab_harness)
 add_dependencies(experiments_tests ttlab)
+# `ttlab slurm` on a one-node Slurm cluster that the tests start (label slurm; skipped without root).
+ttlab_tests(slurm_tests slurm GLOBS tests/experiments/slurm/*_test.cc LINKS ttlab_harness)
+add_dependencies(slurm_tests ttlab)

@@ -1,4 +1,4 @@
-// `ttlab run` and `ttlab validate`: configs through the experiment harness.
+// `ttlab run`, `ttlab merge` and `ttlab validate`: configs through the experiment harness.
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <csignal>
@@ -9,6 +9,7 @@
 #include "experiments/harness/atomic_file.h"
 #include "experiments/harness/experiment.h"
 #include "experiments/harness/harness.h"
+#include "experiments/harness/shard.h"
 #include "experiments/cli/subcommand.h"
 
 namespace ttlab::experiments {
@@ -31,6 +32,7 @@ struct RunArgs {
   std::int64_t seed = -1;
   bool resume = false;
   bool quiet = false;
+  std::string shard;  // "I/N" or empty
 };
 
 RunOptions toOptions(const RunArgs& args) {
@@ -47,7 +49,38 @@ RunOptions toOptions(const RunArgs& args) {
   if (args.seed >= 0) options.seed = static_cast<std::uint64_t>(args.seed);
   options.resume = args.resume;
   options.progress = !args.quiet;
+  if (!args.shard.empty()) options.shard = parseShardSpec(args.shard);
   return options;
+}
+
+// CLI11 check of --shard: "" if valid, else the message.
+std::string checkShard(const std::string& text) {
+  return parseShardSpec(text) ? "" : "expected I/N with 0 <= I < N <= 100000, got " + text;
+}
+
+int reportRun(const RunArgs& args, const RunSummary& summary) {
+  if (summary.cancelled) {
+    std::fprintf(stderr,
+                 "ttlab: interrupted: %d of %d %s finished; rerun with --resume to continue\n",
+                 summary.cells_resumed + summary.cells_run, summary.cells_total,
+                 args.shard.empty() ? "cells" : "pieces");
+    return 130;
+  }
+  if (!args.shard.empty()) {
+    if (!args.quiet) {
+      std::printf("Shard %s in %s/shards (%d pieces: %d run, %d resumed); `ttlab merge %s` when "
+                  "all shards are done\n",
+                  args.shard.c_str(), summary.out_dir.c_str(), summary.cells_total,
+                  summary.cells_run, summary.cells_resumed, summary.out_dir.c_str());
+    }
+    return 0;
+  }
+  if (!args.quiet) {
+    std::printf("%s", readFile(summary.out_dir + "/REPORT.md").c_str());
+    std::printf("\nResults in %s (%d cells: %d run, %d resumed)\n", summary.out_dir.c_str(),
+                summary.cells_total, summary.cells_run, summary.cells_resumed);
+  }
+  return 0;
 }
 
 void addCommonOptions(CLI::App& app, RunArgs& args) {
@@ -69,27 +102,44 @@ TTLAB_REGISTER_SUBCOMMAND(
           ->check(CLI::NonNegativeNumber);
       app.add_flag("--resume", args->resume, "Reuse the finished cells of an interrupted run");
       app.add_flag("--quiet,-q", args->quiet, "No progress output and no printed report");
+      app.add_option("--shard", args->shard,
+                     "Run only shard I of N (0-based) into OUT/shards/I-of-N; `ttlab merge OUT` "
+                     "assembles the results")
+          ->type_name("I/N")
+          ->check(checkShard);
       return [args] {
         RunOptions options = toOptions(*args);
         options.cancel = &g_interrupted;
         std::signal(SIGINT, onInterrupt);
         std::signal(SIGTERM, onInterrupt);
-        const RunSummary summary = runExperimentConfig(options);
-        if (summary.cancelled) {
-          std::fprintf(stderr,
-                       "ttlab: interrupted: %d of %d cells finished; rerun with --resume to "
-                       "continue\n",
-                       summary.cells_resumed + summary.cells_run, summary.cells_total);
-          return 130;
-        }
-        if (!args->quiet) {
-          std::printf("%s", readFile(summary.out_dir + "/REPORT.md").c_str());
-          std::printf("\nResults in %s (%d cells: %d run, %d resumed)\n", summary.out_dir.c_str(),
-                      summary.cells_total, summary.cells_run, summary.cells_resumed);
-        }
-        return 0;
+        return reportRun(*args, runExperimentConfig(options));
       };
     });
+
+SubcommandAction setupMerge(CLI::App& app) {
+  auto dir = std::make_shared<std::string>();
+  auto quiet = std::make_shared<bool>(false);
+  app.add_option("dir", *dir, "The --out folder the shards wrote into")->required();
+  app.add_flag("--quiet,-q", *quiet, "Do not print the report");
+  return [dir, quiet] {
+    const std::vector<ShardPlan> plans = readShardPlans(*dir);
+    if (plans.front().kind == "record") {
+      mergeRecordedDataset(*dir, plans);
+      std::printf("Merged %d shards into %s\n", plans.front().shard.count, dir->c_str());
+      return 0;
+    }
+    const RunSummary summary = mergeShardedRun(*dir);
+    if (!*quiet) std::printf("%s\n", readFile(*dir + "/REPORT.md").c_str());
+    std::printf("Merged %d shards into %s (%d cells)\n", plans.front().shard.count, dir->c_str(),
+                summary.cells_total);
+    return 0;
+  };
+}
+
+TTLAB_REGISTER_SUBCOMMAND(
+    "merge",
+    "Assemble the shards of a `run --shard` or `record --shard` in DIR into the single-run files",
+    setupMerge);
 
 TTLAB_REGISTER_SUBCOMMAND(
     "validate", "Check a config (keys, types, ranges, every sweep cell) without running it",

@@ -34,6 +34,7 @@
 #include "experiments/harness/config_tree.h"
 #include "experiments/harness/csv.h"
 #include "experiments/harness/params.h"
+#include "experiments/harness/shard.h"
 #include "experiments/cli/subcommand.h"
 #include "sim/camera_rig.h"
 #include "sim/episode.h"
@@ -173,8 +174,26 @@ struct FrameRecord {
 
 std::string flag(bool b) { return b ? "1" : "0"; }
 
-int runRecord(const std::string& config_path, const std::string& out_dir) {
+// With `shard`, only that shard's consecutive trajectory ids, into DATASET/shards/I-of-N/ (with its
+// plan.json and provenance.json); `ttlab merge DATASET` concatenates them.
+int runRecord(const std::string& config_path, const std::string& dataset_dir,
+              const std::optional<ShardSpec>& shard) {
   const RecordJob job = readJob(config_path);
+  std::optional<ShardClock> clock;
+  std::string out_dir = dataset_dir;
+  int first = 0, end = job.trajectories;
+  if (shard) {
+    clock = ShardClock::start();
+    out_dir = dataset_dir + "/shards/" + shardFolderName(*shard);
+    const auto slice = shardSlice(job.trajectories, *shard);
+    first = static_cast<int>(slice.first);
+    end = static_cast<int>(slice.second);
+    fs::create_directories(out_dir);
+    removeStaleTemporaries(out_dir);
+    fs::remove(out_dir + "/provenance.json");
+    const ShardPlan plan{"record", config_path, readFile(config_path), {}, std::nullopt, *shard};
+    writeFileAtomically(out_dir + "/plan.json", planToJson(plan).dump(2) + "\n");
+  }
   sim::Episode episode(job.episode);
   const bool vision_on = job.vision.enabled;
   std::unique_ptr<vision::ConsensusModel> consensus;
@@ -221,7 +240,7 @@ int runRecord(const std::string& config_path, const std::string& out_dir) {
     records.push_back(r);
   });
   long total_frames = 0;
-  for (int n = 0; n < job.trajectories; ++n) {
+  for (int n = first; n < end; ++n) {
     std::mt19937_64 rng = makeRng(job.seed, {static_cast<std::uint64_t>(n), 0});
     vision_rng = makeRng(job.seed, {static_cast<std::uint64_t>(n), 1});
     records.clear();
@@ -272,8 +291,8 @@ int runRecord(const std::string& config_path, const std::string& out_dir) {
                       formatNumber(l.v_W.y()), formatNumber(l.v_W.z()), formatNumber(l.w_W.x()),
                       formatNumber(l.w_W.y()), formatNumber(l.w_W.z()), std::to_string(table_bounces),
                       formatNumber(first_x), formatNumber(first_y)});
-    if ((n + 1) % 100 == 0 || n + 1 == job.trajectories) {
-      std::fprintf(stderr, "\rttlab record: %d/%d trajectories", n + 1, job.trajectories);
+    if ((n + 1) % 100 == 0 || n + 1 == end) {
+      std::fprintf(stderr, "\rttlab record: %d/%d trajectories", n + 1 - first, end - first);
     }
   }
   std::fprintf(stderr, "\n");
@@ -286,7 +305,7 @@ int runRecord(const std::string& config_path, const std::string& out_dir) {
       "origin on the floor below the table centre; x along the net, y along the table (robot 0 at "
       "y < 0), z up; playing surface z = 0.76 m; SI units";
   meta["frame_rate_hz"] = job.episode.cameras.rate_hz;
-  meta["trajectories"] = job.trajectories;
+  meta["trajectories"] = end - first;
   meta["frames"] = total_frames;
   meta["files"] = {{"trajectories.csv", "one row per frame"}, {"launches.csv", "one row per trajectory"}};
   json cols = json::object();
@@ -308,7 +327,13 @@ int runRecord(const std::string& config_path, const std::string& out_dir) {
   writeFileAtomically((fs::path(out_dir) / "trajectories.csv").string(), frames_csv.str());
   writeFileAtomically((fs::path(out_dir) / "launches.csv").string(), launches_csv.str());
   writeFileAtomically((fs::path(out_dir) / "metadata.json").string(), meta.dump(2) + "\n");
-  std::printf("ttlab record: %d trajectories, %ld frames -> %s\n", job.trajectories, total_frames,
+  if (clock) {
+    clock->stop();
+    json provenance = clock->toJson();
+    provenance["shard"] = shardLabel(*shard);
+    writeFileAtomically(out_dir + "/provenance.json", provenance.dump(2) + "\n");
+  }
+  std::printf("ttlab record: %d trajectories, %ld frames -> %s\n", end - first, total_frames,
               out_dir.c_str());
   return 0;
 }
@@ -316,9 +341,19 @@ int runRecord(const std::string& config_path, const std::string& out_dir) {
 SubcommandAction setupRecord(CLI::App& app) {
   auto config = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();
+  auto shard = std::make_shared<std::string>();
   app.add_option("config", *config, "record config YAML")->required();
   app.add_option("--out", *out, "dataset folder")->required();
-  return [config, out] { return runRecord(*config, *out); };
+  app.add_option("--shard", *shard,
+                 "Record only shard I of N (0-based) into OUT/shards/I-of-N; `ttlab merge OUT` "
+                 "assembles the dataset")
+      ->type_name("I/N")
+      ->check([](const std::string& text) {
+        return parseShardSpec(text) ? "" : "expected I/N with 0 <= I < N, got " + text;
+      });
+  return [config, out, shard] {
+    return runRecord(*config, *out, shard->empty() ? std::nullopt : parseShardSpec(*shard));
+  };
 }
 
 }  // namespace

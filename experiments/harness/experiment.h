@@ -38,6 +38,10 @@ using TrialRecord = std::vector<double>;  // one entry per metrics(), NaN where 
 
 // A cell in a results table: a number (NaN → empty) or text.
 using CellValue = std::variant<double, std::string>;
+// Named numbers prepare() computed that aggregate() reports (e.g. how many demonstrations were
+// usable), in the order aggregate() writes them.
+using PreparedValues = std::vector<std::pair<std::string, double>>;
+
 struct ResultRow {
   std::vector<std::pair<std::string, CellValue>> columns;
   void add(std::string name, CellValue value) {
@@ -57,6 +61,13 @@ class Experiment {
 
   // Expensive per-cell set-up (training, building rigs). Runs once before the cell's trials.
   virtual void prepare(std::mt19937_64& rng) {}
+
+  // The values of prepare() that aggregate() needs, and their restoration: the harness saves them
+  // with the cell's trials and restores them into a fresh, unprepared instance before it
+  // aggregates a cell prepared by another process (--resume, a shard merge). Runners whose
+  // aggregate() reads nothing from prepare() keep the defaults.
+  virtual PreparedValues preparedValues() const { return {}; }
+  virtual void restorePrepared(const PreparedValues& values) {}
 
   // One trial; thread-safe (const, no shared mutable state).
   virtual TrialRecord runTrial(std::int64_t trial_index, std::mt19937_64& rng) const = 0;

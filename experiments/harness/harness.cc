@@ -1,30 +1,32 @@
 #include "experiments/harness/harness.h"
 
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
 #include <cstdio>
+#include <cstring>
 #include <exception>
 #include <filesystem>
 #include <limits>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <set>
 #include <thread>
 
 #include "core/random.h"
 #include "experiments/harness/atomic_file.h"
-#include "experiments/harness/csv.h"
+#include "experiments/harness/cell_file.h"
 #include "experiments/harness/progress.h"
-#include "experiments/harness/report.h"
+#include "experiments/harness/result_files.h"
+#include "experiments/harness/shard.h"
 
 namespace ttlab::experiments {
 
 namespace {
-
-constexpr int kCellFormatVersion = 1;
 
 void resetLocations(ConfigValue* v, const Location& where) {
   v->setLocation(where);
@@ -113,70 +115,90 @@ void validateReference(const ConfigValue& reference) {
   rejectUnreadKeys(reference, "reference");
 }
 
-std::string gitCommit() {
-  std::string out;
-  const std::string cmd = std::string("git -C '") + TTLAB_SOURCE_DIR +
-                          "' rev-parse HEAD 2>/dev/null";
-  if (FILE* pipe = ::popen(cmd.c_str(), "r")) {
-    char buffer[128];
-    while (std::fgets(buffer, sizeof(buffer), pipe) != nullptr) out += buffer;
-    ::pclose(pipe);
+using SweepLists = std::vector<std::pair<std::string, const ConfigValue*>>;
+
+ConfigValue loadRoot(const RunOptions& options) {
+  ConfigValue root = options.config_text ? parseYaml(*options.config_text, options.config_path)
+                                         : loadYamlFile(options.config_path);
+  if (root.isNull()) {
+    throw ConfigError(Location{options.config_path, 0, 0}, "", "empty config (expected a map)");
   }
-  while (!out.empty() && (out.back() == '\n' || out.back() == ' ')) out.pop_back();
-  return out.empty() ? "unknown" : out;
+  if (!root.isMap()) throw ConfigError(root.where(), "", "expected a map at the top level");
+  for (const std::string& assignment : options.overrides) applyOverride(&root, assignment);
+  if (options.seed) {
+    root.set("seed", ConfigValue::scalar(std::to_string(*options.seed), Location{"--seed", 0, 0}));
+  }
+  return root;
 }
 
-std::string cellFingerprint(const ResolvedConfig& config, const SweepCell& cell) {
-  std::ostringstream text;
-  text << "v" << kCellFormatVersion << "|" << config.experiment << "|" << config.seed << "|"
-       << config.trials << "|" << cell.index << "|" << cell.params.toYaml();
-  const std::string s = text.str();
-  std::uint64_t h = 0xCBF29CE484222325ull;  // FNV-1a, then mixed
-  for (unsigned char c : s) h = (h ^ c) * 0x100000001B3ull;
-  char buffer[17];
-  std::snprintf(buffer, sizeof(buffer), "%016llx", static_cast<unsigned long long>(mixSeed(h)));
-  return buffer;
+// experiment, description, seed, trials, reference and plots.
+void readTopLevel(const Params& top, ResolvedConfig* config) {
+  auto& registry = ExperimentRegistry::instance();
+  std::string known;
+  for (const std::string& n : registry.names()) known += (known.empty() ? "" : ", ") + n;
+  config->experiment = top.string("experiment");
+  config->runner = registry.find(config->experiment);
+  if (config->runner == nullptr) {
+    top.fail("experiment", "unknown experiment \"" + config->experiment +
+                               "\" (expected one of " + known + ")");
+  }
+  config->description = top.string("description", config->runner->description);
+  config->seed = static_cast<std::uint64_t>(top.integer("seed", 1, 0));
+  config->trials = top.integer("trials", 1, 1, 100000000);
+  top.raw("provenance");  // written by us into config.yaml; ignored on input
+  if (const ConfigValue* reference = top.raw("reference")) validateReference(*reference);
+  if (const ConfigValue* plots = top.raw("plots")) validatePlots(*plots);
 }
 
-std::string cellPath(const std::string& out_dir, int index) {
-  char name[32];
-  std::snprintf(name, sizeof(name), "cell_%05d.json", index);
-  return out_dir + "/cells/" + name;
-}
-
-nlohmann::json recordsToJson(const std::vector<TrialRecord>& records) {
-  nlohmann::json out = nlohmann::json::array();
-  for (const TrialRecord& r : records) {
-    nlohmann::json row = nlohmann::json::array();
-    for (double v : r) {
-      if (std::isfinite(v)) {
-        row.push_back(v);
-      } else {
-        row.push_back(nullptr);
-      }
+SweepLists readSweep(const Params& top, ResolvedConfig* config) {
+  SweepLists sweep;
+  const ConfigValue* s = top.raw("sweep");
+  if (s == nullptr) return sweep;
+  if (!s->isMap()) top.fail("sweep", "expected a map of key: [values], got " + describe(*s));
+  for (const auto& [k, values] : s->entries()) {
+    s->markRead(k);
+    const std::string path = "sweep." + k;
+    if (!values.isSequence()) {
+      throw ConfigError(values.where(), path, "expected a list of values, got " + describe(values));
     }
-    out.push_back(std::move(row));
+    if (values.items().empty()) {
+      throw ConfigError(values.where(), path, "empty sweep list (expected at least one value)");
+    }
+    config->sweep_keys.push_back(k);
+    sweep.emplace_back(k, &values);
   }
-  return out;
+  return sweep;
 }
 
-bool loadCell(const std::string& path, const std::string& fingerprint, std::size_t metrics,
-              std::vector<TrialRecord>* records) {
-  if (!std::filesystem::exists(path)) return false;
+SweepCell makeCell(const ResolvedConfig& config, const SweepLists& sweep,
+                   const ConfigValue& base_params, std::size_t index) {
+  SweepCell cell;
+  cell.index = static_cast<int>(index);
+  cell.params = base_params;
+  // The first sweep key varies slowest, like nested loops in file order.
+  std::size_t rest = index;
+  std::vector<std::size_t> picks(sweep.size());
+  for (std::size_t s = sweep.size(); s-- > 0;) {
+    const std::size_t n = sweep[s].second->items().size();
+    picks[s] = rest % n;
+    rest /= n;
+  }
+  for (std::size_t s = 0; s < sweep.size(); ++s) {
+    const ConfigValue& value = sweep[s].second->items()[picks[s]];
+    cell.sweep_values.emplace_back(sweep[s].first, value);
+    cell.params.setPath(sweep[s].first, value, value.where());
+  }
+  cell.params.clearReadMarks();
+  Params cell_params(cell.params, "params");
   try {
-    const nlohmann::json j = nlohmann::json::parse(readFile(path));
-    if (j.at("fingerprint").get<std::string>() != fingerprint) return false;
-    records->clear();
-    for (const auto& row : j.at("trials")) {
-      TrialRecord r;
-      for (const auto& v : row) r.push_back(v.is_null() ? std::nan("") : v.get<double>());
-      if (r.size() != metrics) return false;
-      records->push_back(std::move(r));
-    }
-    return true;
-  } catch (const std::exception&) {
-    return false;  // A damaged cell file is simply recomputed.
+    config.runner->factory(cell_params);
+  } catch (const std::invalid_argument& e) {
+    // A runner's own argument check: still a config mistake, located at its params.
+    throw ConfigError(cell.params.where(), "params", e.what());
   }
+  rejectUnreadKeys(cell.params, "params");
+  cell.params.clearReadMarks();
+  return cell;
 }
 
 std::string cellLabel(const SweepCell& cell) {
@@ -187,72 +209,22 @@ std::string cellLabel(const SweepCell& cell) {
   return out;
 }
 
-std::string fieldText(const CellValue& v) {
-  if (const double* d = std::get_if<double>(&v)) return formatNumber(*d);
-  return std::get<std::string>(v);
-}
-
 }  // namespace
 
 ResolvedConfig resolveConfig(const RunOptions& options) {
   ResolvedConfig config;
   config.source = options.config_path;
-  config.root = options.config_text ? parseYaml(*options.config_text, options.config_path)
-                                     : loadYamlFile(options.config_path);
-  if (config.root.isNull()) {
-    throw ConfigError(Location{config.source, 0, 0}, "", "empty config (expected a map)");
-  }
-  if (!config.root.isMap()) {
-    throw ConfigError(config.root.where(), "", "expected a map at the top level");
-  }
-  for (const std::string& assignment : options.overrides) applyOverride(&config.root, assignment);
-  if (options.seed) {
-    config.root.set("seed", ConfigValue::scalar(std::to_string(*options.seed),
-                                                Location{"--seed", 0, 0}));
-  }
-
+  config.root = loadRoot(options);
   const ConfigValue& root = config.root;
   root.clearReadMarks();
   Params top(root, "");
-  auto& registry = ExperimentRegistry::instance();
-  std::vector<std::string> names = registry.names();
-  std::string known;
-  for (const std::string& n : names) known += (known.empty() ? "" : ", ") + n;
-  config.experiment = top.string("experiment");
-  config.runner = registry.find(config.experiment);
-  if (config.runner == nullptr) {
-    top.fail("experiment", "unknown experiment \"" + config.experiment + "\" (expected one of " +
-                               known + ")");
-  }
-  config.description = top.string("description", config.runner->description);
-  config.seed = static_cast<std::uint64_t>(top.integer("seed", 1, 0));
-  config.trials = top.integer("trials", 1, 1, 100000000);
-  top.raw("provenance");  // written by us into config.yaml; ignored on input
-  if (const ConfigValue* reference = top.raw("reference")) validateReference(*reference);
-  if (const ConfigValue* plots = top.raw("plots")) validatePlots(*plots);
-
+  readTopLevel(top, &config);
   const ConfigValue* params = top.raw("params");
   if (params != nullptr && !params->isMap()) {
     top.fail("params", "expected a map, got " + describe(*params));
   }
   const ConfigValue base_params = params != nullptr ? *params : ConfigValue::map(root.where());
-
-  std::vector<std::pair<std::string, const ConfigValue*>> sweep;
-  if (const ConfigValue* s = top.raw("sweep")) {
-    if (!s->isMap()) top.fail("sweep", "expected a map of key: [values], got " + describe(*s));
-    for (const auto& [k, values] : s->entries()) {
-      s->markRead(k);
-      const std::string path = "sweep." + k;
-      if (!values.isSequence()) {
-        throw ConfigError(values.where(), path, "expected a list of values, got " + describe(values));
-      }
-      if (values.items().empty()) {
-        throw ConfigError(values.where(), path, "empty sweep list (expected at least one value)");
-      }
-      config.sweep_keys.push_back(k);
-      sweep.emplace_back(k, &values);
-    }
-  }
+  const SweepLists sweep = readSweep(top, &config);
   rejectUnreadKeys(root, "");
 
   std::size_t total = 1;
@@ -262,143 +234,182 @@ ResolvedConfig resolveConfig(const RunOptions& options) {
                       "the sweep has " + std::to_string(total) + " cells (expected <= 100000)");
   }
   for (std::size_t index = 0; index < total; ++index) {
-    SweepCell cell;
-    cell.index = static_cast<int>(index);
-    cell.params = base_params;
-    // The first sweep key varies slowest, like nested loops in file order.
-    std::size_t rest = index;
-    std::vector<std::size_t> picks(sweep.size());
-    for (std::size_t s = sweep.size(); s-- > 0;) {
-      const std::size_t n = sweep[s].second->items().size();
-      picks[s] = rest % n;
-      rest /= n;
-    }
-    for (std::size_t s = 0; s < sweep.size(); ++s) {
-      const ConfigValue& value = sweep[s].second->items()[picks[s]];
-      cell.sweep_values.emplace_back(sweep[s].first, value);
-      cell.params.setPath(sweep[s].first, value, value.where());
-    }
-    cell.params.clearReadMarks();
-    Params cell_params(cell.params, "params");
-    try {
-      config.runner->factory(cell_params);
-    } catch (const std::invalid_argument& e) {
-      // A runner's own argument check: still a config mistake, located at its params.
-      throw ConfigError(cell.params.where(), "params", e.what());
-    }
-    rejectUnreadKeys(cell.params, "params");
-    cell.params.clearReadMarks();
-    config.cells.push_back(std::move(cell));
+    config.cells.push_back(makeCell(config, sweep, base_params, index));
   }
   return config;
 }
 
-RunSummary runExperimentConfig(const RunOptions& options) {
-  if (options.out_dir.empty()) throw std::invalid_argument("runExperimentConfig: out_dir is empty");
-  if (options.jobs < 1) {
-    throw std::invalid_argument("runExperimentConfig: jobs must be >= 1, got " +
-                                std::to_string(options.jobs));
-  }
-  ResolvedConfig config = resolveConfig(options);
-  const std::string& out = options.out_dir;
-  std::filesystem::create_directories(out + "/cells");
-  if (!options.resume) {
-    for (const auto& entry : std::filesystem::directory_iterator(out + "/cells")) {
-      std::filesystem::remove(entry.path());
+namespace {
+
+// One sweep cell in this process: its runner, prepared at most once.
+struct CellState {
+  std::unique_ptr<Experiment> experiment;
+  std::size_t metrics = 0;
+  std::once_flag prepared;
+};
+
+// One piece of work: trials [first_trial, end_trial) of a cell, saved to `path` when all are done.
+struct PieceState {
+  WorkPiece piece;
+  std::string path;
+  std::string fingerprint;
+  std::vector<TrialRecord> records;  // record i is trial first_trial + i
+  std::int64_t remaining = 0;
+  bool resumed = false;
+  std::mutex mutex;
+};
+
+struct RunState {
+  std::string work_dir;  // DIR, or DIR/shards/I-of-N
+  std::vector<std::unique_ptr<CellState>> cells;  // null for the cells of other shards
+  std::vector<std::unique_ptr<PieceState>> pieces;
+  int resumed = 0;
+};
+
+struct Task {
+  PieceState* piece;
+  CellState* cell;
+  std::int64_t trial;
+};
+
+std::unique_ptr<CellState> makeCellState(const ResolvedConfig& config, const SweepCell& cell,
+                                         const std::string& out_dir) {
+  auto state = std::make_unique<CellState>();
+  Params params(cell.params, "params");
+  state->experiment = config.runner->factory(params);
+  state->experiment->setOutputDirectory(out_dir);
+  state->metrics = state->experiment->metrics().size();
+  return state;
+}
+
+// Creates DIR/cells, checks that DIR takes a write (a read-only or full --out fails here, before
+// any trial runs and before any earlier file is touched) and removes temporaries of writes a
+// crash cut short.
+void prepareOutputFolder(const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir + "/cells", ec);
+  if (ec) throw std::runtime_error("cannot create " + dir + "/cells: " + ec.message());
+  const std::string probe = dir + "/.write_probe.tmp." + std::to_string(::getpid());
+  const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  const bool wrote = fd >= 0 && ::write(fd, "\n", 1) == 1 && ::fsync(fd) == 0;
+  const std::string why = std::strerror(errno);
+  if (fd >= 0) ::close(fd);
+  ::unlink(probe.c_str());
+  if (!wrote) throw std::runtime_error("cannot write to " + dir + ": " + why);
+  removeStaleTemporaries(dir);
+  removeStaleTemporaries(dir + "/cells");
+}
+
+// Removes the cell files in DIR/cells that this run did not produce (another config's).
+void removeOtherCellFiles(const RunState& run) {
+  std::set<std::string> keep;
+  for (const auto& piece : run.pieces) keep.insert(std::filesystem::path(piece->path).filename());
+  std::vector<std::filesystem::path> other;
+  for (const auto& entry : std::filesystem::directory_iterator(run.work_dir + "/cells")) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind("cell_", 0) == 0 && entry.is_regular_file() && keep.count(name) == 0) {
+      other.push_back(entry.path());
     }
   }
+  for (const auto& path : other) std::filesystem::remove(path);
+}
 
-  struct CellState {
-    std::unique_ptr<Experiment> experiment;
-    std::vector<MetricSpec> metrics;
-    std::vector<TrialRecord> records;
-    std::string fingerprint;
-    bool resumed = false;
-    std::once_flag prepared;
-    std::int64_t remaining = 0;
-    std::mutex mutex;
-  };
-  std::vector<std::unique_ptr<CellState>> cells;
-  RunSummary summary;
-  summary.out_dir = out;
-  summary.cells_total = static_cast<int>(config.cells.size());
-  for (const SweepCell& cell : config.cells) {
-    auto state = std::make_unique<CellState>();
-    Params params(cell.params, "params");
-    state->experiment = config.runner->factory(params);
-    state->experiment->setOutputDirectory(out);
-    state->metrics = state->experiment->metrics();
-    state->fingerprint = cellFingerprint(config, cell);
-    if (options.resume && loadCell(cellPath(out, cell.index), state->fingerprint,
-                                   state->metrics.size(), &state->records) &&
-        static_cast<std::int64_t>(state->records.size()) == config.trials) {
+RunState setUpRun(const ResolvedConfig& config, const RunOptions& options) {
+  RunState run;
+  std::vector<WorkPiece> pieces;
+  if (options.shard) {
+    run.work_dir = options.out_dir + "/shards/" + shardFolderName(*options.shard);
+    pieces = shardPieces(static_cast<int>(config.cells.size()), config.trials, *options.shard);
+  } else {
+    run.work_dir = options.out_dir;
+    for (const SweepCell& cell : config.cells) pieces.push_back({cell.index, 0, config.trials});
+  }
+  run.cells.resize(config.cells.size());
+  for (const WorkPiece& piece : pieces) {
+    std::unique_ptr<CellState>& cell = run.cells[static_cast<std::size_t>(piece.cell)];
+    if (!cell) cell = makeCellState(config, config.cells[piece.cell], options.out_dir);
+    auto state = std::make_unique<PieceState>();
+    state->piece = piece;
+    state->path = cellFilePath(run.work_dir, piece, config.trials);
+    state->fingerprint = pieceFingerprint(config, piece);
+    std::optional<CellFile> saved;
+    if (options.resume) saved = loadCellFile(state->path, state->fingerprint, piece, cell->metrics);
+    if (saved) {
+      state->records = std::move(saved->trials);
       state->resumed = true;
-      ++summary.cells_resumed;
+      cell->experiment->restorePrepared(saved->prepared);
+      ++run.resumed;
     } else {
-      state->records.assign(static_cast<std::size_t>(config.trials), TrialRecord());
-      state->remaining = config.trials;
+      state->remaining = piece.end_trial - piece.first_trial;
+      state->records.assign(static_cast<std::size_t>(state->remaining), TrialRecord());
     }
-    cells.push_back(std::move(state));
+    run.pieces.push_back(std::move(state));
   }
+  return run;
+}
 
-  // Work queue: (cell, trial) in cell-major order; workers take the next index atomically.
-  std::vector<std::pair<int, std::int64_t>> tasks;
-  for (std::size_t c = 0; c < cells.size(); ++c) {
-    if (cells[c]->resumed) continue;
-    for (std::int64_t t = 0; t < config.trials; ++t) tasks.emplace_back(static_cast<int>(c), t);
+void runTask(const ResolvedConfig& config, const Task& task, Progress& progress) {
+  PieceState& piece = *task.piece;
+  CellState& cell = *task.cell;
+  const auto index = static_cast<std::uint64_t>(piece.piece.cell);
+  std::call_once(cell.prepared, [&] {
+    std::mt19937_64 rng = makeRng(config.seed, {index, kPrepareStream});
+    cell.experiment->prepare(rng);
+  });
+  std::mt19937_64 rng = makeRng(config.seed, {index, static_cast<std::uint64_t>(task.trial)});
+  TrialRecord record = cell.experiment->runTrial(task.trial, rng);
+  if (record.size() != cell.metrics) {
+    throw std::runtime_error("trial returned " + std::to_string(record.size()) +
+                             " values, expected " + std::to_string(cell.metrics));
   }
-  // A failing trial stops the run, and the error reported is that of the first failing task in
-  // queue order, whatever the thread count: tasks are taken in increasing order, so when task f
-  // fails every task before it is already taken and runs to the end; only later ones are skipped.
+  bool done = false;
+  {
+    std::lock_guard<std::mutex> lock(piece.mutex);
+    piece.records[static_cast<std::size_t>(task.trial - piece.piece.first_trial)] =
+        std::move(record);
+    done = --piece.remaining == 0;
+  }
+  progress.trialDone();
+  if (done) {
+    saveCellFile(piece.path, CellFile{piece.fingerprint, piece.piece,
+                                      cell.experiment->preparedValues(), piece.records});
+    progress.cellDone(piece.piece.cell, cellLabel(config.cells[index]));
+  }
+}
+
+// Runs every unfinished trial on options.jobs threads. A failing trial stops the run, and the
+// error reported is that of the first failing task in queue order, whatever the thread count:
+// tasks are taken in increasing order, so when task f fails every task before it is already
+// taken and runs to the end; only later ones are skipped.
+void runTrials(const ResolvedConfig& config, RunState& run, const RunOptions& options) {
+  std::vector<Task> tasks;
+  for (const auto& piece : run.pieces) {
+    if (piece->resumed) continue;
+    CellState* cell = run.cells[static_cast<std::size_t>(piece->piece.cell)].get();
+    for (std::int64_t t = piece->piece.first_trial; t < piece->piece.end_trial; ++t) {
+      tasks.push_back({piece.get(), cell, t});
+    }
+  }
+  Progress progress(static_cast<int>(run.pieces.size()), run.resumed,
+                    static_cast<std::int64_t>(tasks.size()), options.progress);
   std::atomic<std::size_t> next{0};
   std::atomic<std::size_t> first_failed{std::numeric_limits<std::size_t>::max()};
   std::mutex error_mutex;
   std::exception_ptr error;
   std::string error_where;
-  Progress progress(static_cast<int>(cells.size()), summary.cells_resumed,
-                    static_cast<std::int64_t>(tasks.size()), options.progress);
-
   auto worker = [&] {
     while (!(options.cancel != nullptr && options.cancel->load())) {
       const std::size_t i = next.fetch_add(1);
       if (i >= tasks.size() || i > first_failed.load()) return;
-      const auto [c, t] = tasks[i];
-      CellState& state = *cells[static_cast<std::size_t>(c)];
-      const SweepCell& cell = config.cells[static_cast<std::size_t>(c)];
       try {
-        std::call_once(state.prepared, [&] {
-          std::mt19937_64 rng = makeRng(config.seed, {static_cast<std::uint64_t>(cell.index),
-                                                      kPrepareStream});
-          state.experiment->prepare(rng);
-        });
-        std::mt19937_64 rng = makeRng(config.seed, {static_cast<std::uint64_t>(cell.index),
-                                                    static_cast<std::uint64_t>(t)});
-        TrialRecord record = state.experiment->runTrial(t, rng);
-        if (record.size() != state.metrics.size()) {
-          throw std::runtime_error("trial returned " + std::to_string(record.size()) +
-                                   " values, expected " + std::to_string(state.metrics.size()));
-        }
-        bool done = false;
-        {
-          std::lock_guard<std::mutex> lock(state.mutex);
-          state.records[static_cast<std::size_t>(t)] = std::move(record);
-          done = --state.remaining == 0;
-        }
-        progress.trialDone();
-        if (done) {
-          nlohmann::json j;
-          j["fingerprint"] = state.fingerprint;
-          j["cell"] = cell.index;
-          j["trials"] = recordsToJson(state.records);
-          writeFileAtomically(cellPath(out, cell.index), j.dump() + "\n");
-          progress.cellDone(cell.index, cellLabel(cell));
-        }
+        runTask(config, tasks[i], progress);
       } catch (...) {
         std::lock_guard<std::mutex> lock(error_mutex);
         if (i < first_failed.load()) {
+          const SweepCell& cell = config.cells[tasks[i].piece->piece.cell];
           error = std::current_exception();
           error_where = "cell " + std::to_string(cell.index) + " (" + cellLabel(cell) +
-                        "), trial " + std::to_string(t);
+                        "), trial " + std::to_string(tasks[i].trial);
           first_failed = i;
         }
       }
@@ -410,131 +421,176 @@ RunSummary runExperimentConfig(const RunOptions& options) {
   worker();
   for (std::thread& th : threads) th.join();
   progress.finish();
-  if (error) {
-    try {
-      std::rethrow_exception(error);
-    } catch (const std::exception& e) {
-      throw std::runtime_error(config.experiment + ": " + error_where + ": " + e.what());
+  if (!error) return;
+  try {
+    std::rethrow_exception(error);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(config.experiment + ": " + error_where + ": " + e.what());
+  }
+}
+
+RunSummary executeRun(const ResolvedConfig& config, RunState& run, const RunOptions& options) {
+  runTrials(config, run, options);
+  RunSummary summary;
+  summary.out_dir = options.out_dir;
+  summary.cells_total = static_cast<int>(run.pieces.size());
+  summary.cells_resumed = run.resumed;
+  for (const auto& piece : run.pieces) {
+    if (piece->resumed) continue;
+    if (piece->remaining > 0) {
+      summary.cancelled = true;
+    } else {
+      ++summary.cells_run;
     }
   }
-  for (const auto& state : cells) {
-    if (!state->resumed && state->remaining > 0) summary.cancelled = true;
-  }
-  summary.cells_run = summary.cells_total - summary.cells_resumed;
-  if (summary.cancelled) {
-    summary.cells_run = 0;
-    for (const auto& state : cells) summary.cells_run += !state->resumed && state->remaining == 0;
-    return summary;
-  }
+  return summary;
+}
 
-  // Tables. Columns: sweep keys, trials, then runner columns in first-appearance order.
-  std::vector<std::string> columns = config.sweep_keys;
-  columns.push_back("trials");
-  std::vector<std::vector<std::pair<std::string, std::string>>> rows;
-  CsvWriter trials_csv;
-  std::vector<std::string> trial_header = config.sweep_keys;
-  trial_header.push_back("trial");
-  for (const MetricSpec& m : cells.empty() ? std::vector<MetricSpec>() : cells[0]->metrics) {
-    trial_header.push_back(m.name);
+ShardPlan planOf(const RunOptions& options, const std::string& kind) {
+  ShardPlan plan;
+  plan.kind = kind;
+  plan.config_path = options.config_path;
+  plan.config_text = options.config_text ? *options.config_text : readFile(options.config_path);
+  plan.overrides = options.overrides;
+  plan.seed = options.seed;
+  plan.shard = *options.shard;
+  return plan;
+}
+
+RunSummary runShard(const ResolvedConfig& config, const RunOptions& options) {
+  ShardClock clock = ShardClock::start();
+  const std::string dir = options.out_dir + "/shards/" + shardFolderName(*options.shard);
+  prepareOutputFolder(dir);
+  // The done marker goes first: a shard being rerun is not finished.
+  std::filesystem::remove(dir + "/provenance.json");
+  writeFileAtomically(dir + "/plan.json", planToJson(planOf(options, "run")).dump(2) + "\n");
+  RunState run = setUpRun(config, options);
+  RunSummary summary = executeRun(config, run, options);
+  if (summary.cancelled) return summary;
+  removeOtherCellFiles(run);
+  clock.stop();
+  nlohmann::json provenance = clock.toJson();
+  provenance["shard"] = shardLabel(*options.shard);
+  provenance["pieces_run"] = summary.cells_run;
+  provenance["pieces_reused"] = summary.cells_resumed;
+  writeFileAtomically(dir + "/provenance.json", provenance.dump(2) + "\n");
+  return summary;
+}
+
+}  // namespace
+
+RunSummary runExperimentConfig(const RunOptions& options) {
+  if (options.out_dir.empty()) throw std::invalid_argument("runExperimentConfig: out_dir is empty");
+  if (options.jobs < 1) {
+    throw std::invalid_argument("runExperimentConfig: jobs must be >= 1, got " +
+                                std::to_string(options.jobs));
   }
-  trials_csv.header(trial_header);
-  nlohmann::json cells_json = nlohmann::json::array();
-  for (std::size_t c = 0; c < cells.size(); ++c) {
-    const SweepCell& cell = config.cells[c];
-    CellState& state = *cells[c];
-    nlohmann::json cell_json;
-    cell_json["index"] = cell.index;
-    nlohmann::json sweep_json = nlohmann::json::object();
-    for (const auto& [k, v] : cell.sweep_values) sweep_json[k] = v.toFlowString();
-    cell_json["sweep"] = sweep_json;
-    nlohmann::json rows_json = nlohmann::json::array();
-    for (ResultRow& row : state.experiment->aggregate(state.records)) {
-      std::vector<std::pair<std::string, std::string>> fields;
-      for (const auto& [k, v] : cell.sweep_values) fields.emplace_back(k, v.toFlowString());
-      fields.emplace_back("trials", std::to_string(config.trials));
-      nlohmann::json row_json = nlohmann::json::object();
-      for (const auto& [name, value] : row.columns) {
-        if (std::find(columns.begin(), columns.end(), name) == columns.end()) {
-          columns.push_back(name);
-        }
-        fields.emplace_back(name, fieldText(value));
-        if (const double* d = std::get_if<double>(&value)) {
-          row_json[name] = std::isfinite(*d) ? nlohmann::json(*d) : nlohmann::json(nullptr);
-        } else {
-          row_json[name] = std::get<std::string>(value);
-        }
+  const ResolvedConfig config = resolveConfig(options);
+  if (options.shard) return runShard(config, options);
+  prepareOutputFolder(options.out_dir);
+  RunState run = setUpRun(config, options);
+  RunSummary summary = executeRun(config, run, options);
+  if (summary.cancelled) return summary;
+  std::vector<FinishedCell> finished;
+  for (std::size_t c = 0; c < run.pieces.size(); ++c) {
+    finished.push_back({run.cells[c]->experiment.get(), &run.pieces[c]->records});
+  }
+  summary.rows = writeResultFiles(config, finished, options.out_dir);
+  removeOtherCellFiles(run);
+  return summary;
+}
+
+namespace {
+
+bool samePrepared(const PreparedValues& a, const PreparedValues& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const bool both_nan = std::isnan(a[i].second) && std::isnan(b[i].second);
+    if (a[i].first != b[i].first || (!both_nan && a[i].second != b[i].second)) return false;
+  }
+  return true;
+}
+
+// Every cell's trials gathered from the shards' pieces, or std::runtime_error naming each missing
+// or damaged piece and its shard.
+struct GatheredCells {
+  std::vector<std::unique_ptr<Experiment>> experiments;
+  std::vector<std::vector<TrialRecord>> trials;
+  std::vector<std::optional<PreparedValues>> prepared;
+};
+
+GatheredCells gatherPieces(const ResolvedConfig& config, const std::string& out_dir, int shards) {
+  GatheredCells g;
+  const std::size_t cells = config.cells.size();
+  g.trials.assign(cells, std::vector<TrialRecord>(static_cast<std::size_t>(config.trials)));
+  g.prepared.resize(cells);
+  for (const SweepCell& cell : config.cells) {
+    Params params(cell.params, "params");
+    g.experiments.push_back(config.runner->factory(params));
+  }
+  std::string problems;
+  for (int s = 0; s < shards; ++s) {
+    const ShardSpec shard{s, shards};
+    const std::string dir = out_dir + "/shards/" + shardFolderName(shard);
+    for (const WorkPiece& piece : shardPieces(static_cast<int>(cells), config.trials, shard)) {
+      const std::string path = cellFilePath(dir, piece, config.trials);
+      const std::size_t c = static_cast<std::size_t>(piece.cell);
+      const std::optional<CellFile> file = loadCellFile(
+          path, pieceFingerprint(config, piece), piece, g.experiments[c]->metrics().size());
+      if (!file) {
+        problems += "\n  shard " + shardLabel(shard) + ": " + path +
+                    (std::filesystem::exists(path) ? " is damaged or from another config"
+                                                   : " is missing (the shard did not finish)");
+        continue;
       }
-      rows_json.push_back(row_json);
-      rows.push_back(std::move(fields));
-      ResultRow full;
-      for (const auto& [k, v] : cell.sweep_values) full.add(k, v.toFlowString());
-      full.add("trials", static_cast<double>(config.trials));
-      for (auto& col : row.columns) full.columns.push_back(col);
-      summary.rows.push_back(std::move(full));
-    }
-    cell_json["rows"] = rows_json;
-    cells_json.push_back(cell_json);
-    if (state.metrics.size() + config.sweep_keys.size() + 1 == trial_header.size()) {
-      for (std::size_t t = 0; t < state.records.size(); ++t) {
-        std::vector<std::string> fields;
-        for (const auto& [k, v] : cell.sweep_values) fields.push_back(v.toFlowString());
-        fields.push_back(std::to_string(t));
-        for (double v : state.records[t]) fields.push_back(formatNumber(v));
-        trials_csv.row(fields);
+      if (g.prepared[c] && !samePrepared(*g.prepared[c], file->prepared)) {
+        problems += "\n  shard " + shardLabel(shard) + ": " + path + ": prepare() of cell " +
+                    std::to_string(c) + " gave other values than on another shard";
       }
+      g.prepared[c] = file->prepared;
+      std::copy(file->trials.begin(), file->trials.end(),
+                g.trials[c].begin() + piece.first_trial);
     }
   }
-  CsvWriter results_csv;
-  results_csv.header(columns);
-  std::vector<std::vector<std::string>> table;
-  for (const auto& fields : rows) {
-    std::vector<std::string> line(columns.size());
-    for (const auto& [name, value] : fields) {
-      const auto it = std::find(columns.begin(), columns.end(), name);
-      line[static_cast<std::size_t>(it - columns.begin())] = value;
-    }
-    results_csv.row(line);
-    table.push_back(std::move(line));
+  if (!problems.empty()) throw std::runtime_error("cannot merge " + out_dir + ":" + problems);
+  return g;
+}
+
+}  // namespace
+
+RunSummary mergeShardedRun(const std::string& out_dir) {
+  const std::vector<ShardPlan> plans = readShardPlans(out_dir);
+  const ShardPlan& plan = plans.front();
+  if (plan.kind != "run") {
+    throw std::runtime_error(out_dir + "/shards holds a `ttlab " + plan.kind +
+                             "` split, not an experiment run");
   }
-  const std::string commit = gitCommit();
-  writeFileAtomically(out + "/results.csv", results_csv.str());
-  writeFileAtomically(out + "/trials.csv", trials_csv.str());
-
-  nlohmann::json summary_json;
-  summary_json["experiment"] = config.experiment;
-  summary_json["description"] = config.description;
-  summary_json["config"] = config.source;
-  summary_json["seed"] = config.seed;
-  summary_json["trials_per_cell"] = config.trials;
-  summary_json["git_commit"] = commit;
-  summary_json["sweep_keys"] = config.sweep_keys;
-  summary_json["cells"] = cells_json;
-  writeFileAtomically(out + "/summary.json", summary_json.dump(2) + "\n");
-
-  ConfigValue resolved = config.root;
-  resolved.set("seed", ConfigValue::scalar(std::to_string(config.seed), Location{}));
-  resolved.set("trials", ConfigValue::scalar(std::to_string(config.trials), Location{}));
-  ConfigValue provenance = ConfigValue::map(Location{});
-  provenance.set("git_commit", ConfigValue::scalar(commit, Location{}, true));
-  provenance.set("config", ConfigValue::scalar(config.source, Location{}, true));
-  resolved.set("provenance", provenance);
-  writeFileAtomically(out + "/config.yaml", resolved.toYaml());
-
-  ReportInput report;
-  report.title = config.experiment;
-  report.description = config.description;
-  report.config_source = config.source;
-  report.git_commit = commit;
-  report.seed = config.seed;
-  report.trials = config.trials;
-  report.key_columns = config.sweep_keys;
-  report.columns = columns;
-  report.rows = table;
-  report.reference = config.root.find("reference");
-  report.plots = config.root.find("plots");
-  for (const std::string& problem : writeReport(report, out)) {
-    std::fprintf(stderr, "ttlab: warning: %s\n", problem.c_str());
+  RunOptions options;
+  options.config_path = plan.config_path;
+  options.config_text = plan.config_text;
+  options.overrides = plan.overrides;
+  options.seed = plan.seed;
+  options.out_dir = out_dir;
+  const ResolvedConfig config = resolveConfig(options);
+  const int shards = plan.shard.count;
+  GatheredCells g = gatherPieces(config, out_dir, shards);
+  prepareOutputFolder(out_dir);
+  std::vector<FinishedCell> finished;
+  for (std::size_t c = 0; c < config.cells.size(); ++c) {
+    g.experiments[c]->setOutputDirectory(out_dir);
+    g.experiments[c]->restorePrepared(g.prepared[c].value_or(PreparedValues()));
+    const WorkPiece whole{static_cast<int>(c), 0, config.trials};
+    // The whole cells, as a single-machine run leaves them: `ttlab run --resume` reuses them.
+    saveCellFile(cellFilePath(out_dir, whole, config.trials),
+                 CellFile{pieceFingerprint(config, whole), whole, *g.prepared[c], g.trials[c]});
+    finished.push_back({g.experiments[c].get(), &g.trials[c]});
   }
+  RunSummary summary;
+  summary.out_dir = out_dir;
+  summary.cells_total = static_cast<int>(config.cells.size());
+  summary.cells_resumed = summary.cells_total;
+  summary.rows = writeResultFiles(config, finished, out_dir);
+  writeMergedProvenance(out_dir, shards);
   return summary;
 }
 

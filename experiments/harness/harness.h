@@ -18,7 +18,11 @@
 //
 // Output folder: results.csv (one row per cell and runner row, sweep values first), trials.csv,
 // summary.json, config.yaml (resolved, with seed and git commit), REPORT.md, plots, and cells/ with
-// one file per finished cell, which is what --resume reuses. Every file is written atomically.
+// one file per finished cell, which is what --resume reuses. Every file is written atomically;
+// a crash (even SIGKILL) leaves only complete files and --resume continues from the finished
+// cells. A read-only or full --out is an error naming it before any trial runs.
+// With RunOptions::shard (experiments/harness/shard.h) a run computes only its shard's share and
+// writes only DIR/shards/I-of-N/; mergeShardedRun() then writes the files above.
 // Trial (cell c, trial i) draws from makeRng(seed, {c, i}); prepare() of cell c from
 // makeRng(seed, {c, kPrepareStream}). Results are therefore identical for any number of jobs.
 #pragma once
@@ -31,6 +35,7 @@
 
 #include "experiments/harness/config_tree.h"
 #include "experiments/harness/experiment.h"
+#include "experiments/harness/shard.h"
 
 namespace ttlab::experiments {
 
@@ -46,6 +51,7 @@ struct RunOptions {
   bool resume = false;
   bool progress = true;                // progress on stderr
   std::atomic<bool>* cancel = nullptr;  // set to stop after the cells in flight
+  std::optional<ShardSpec> shard;       // run only this shard's share (shard.h)
 };
 
 struct SweepCell {
@@ -70,17 +76,23 @@ struct ResolvedConfig {
 // Throws ConfigError on any problem.
 ResolvedConfig resolveConfig(const RunOptions& options);
 
+// Counts are of cells, or of a shard's pieces in a shard run.
 struct RunSummary {
   std::string out_dir;
   int cells_total = 0;
   int cells_run = 0;      // computed in this run
   int cells_resumed = 0;  // reused from an earlier run
   bool cancelled = false;
-  std::vector<ResultRow> rows;  // results.csv, in memory
+  std::vector<ResultRow> rows;  // results.csv, in memory (empty for a shard run)
 };
 
 // Validates, runs and writes all result files. Throws ConfigError on config problems,
 // std::runtime_error on I/O problems or a runner failure (naming the cell and trial).
 RunSummary runExperimentConfig(const RunOptions& options);
+
+// Assembles DIR/shards/*/ into DIR's result files, byte-identical to an unsharded run of the same
+// config, seed and binary. Merging again rewrites the same bytes. Throws std::runtime_error naming
+// every missing or damaged shard piece, ConfigError if the shards' config no longer validates.
+RunSummary mergeShardedRun(const std::string& out_dir);
 
 }  // namespace ttlab::experiments

@@ -365,6 +365,9 @@ class TableTennis final : public Experiment {
     vision_->prepare(rng);
     demos_ = recordDemonstrations(setup_);
     const DemoSet& set = demos_;
+    prepared_ = {{"demos", double(set.demos.size())},
+                 {"demo_duration_s", set.mean_duration_s},
+                 {"demo_hit_phase", set.mean_hit_phase}};
     if (static_cast<int>(set.demos.size()) < std::min(6, setup_.demos)) {
       throw std::runtime_error(checkMessage(
           "table_tennis: only ", set.demos.size(), " usable demonstrations in ", set.attempts,
@@ -389,14 +392,13 @@ class TableTennis final : public Experiment {
         {setup_.vision.noise_m, setup_.vision.miss_prob, setup_.vision.outlier_prob});
   }
 
+  PreparedValues preparedValues() const override { return prepared_; }
+  void restorePrepared(const PreparedValues& values) override { prepared_ = values; }
+
   std::vector<ResultRow> aggregate(const std::vector<TrialRecord>& trials) const override {
     std::vector<ResultRow> rows = Experiment::aggregate(trials);
-    if (setup_.policy == "promp") {
-      // What the ProMP was trained from.
-      rows.front().add("demos", double(demos_.demos.size()));
-      rows.front().add("demo_duration_s", demos_.mean_duration_s);
-      rows.front().add("demo_hit_phase", demos_.mean_hit_phase);
-    }
+    // What the ProMP was trained from.
+    for (const auto& [name, value] : prepared_) rows.front().add(name, value);
     if (bootstrap_resamples_ == 0 || trials.empty()) return rows;
     rows.front().columns.insert(rows.front().columns.begin(), {"stat", std::string("all")});
     // Counts of k hits / successes among bootstrap_trials_ resampled trials.
@@ -478,6 +480,7 @@ class TableTennis final : public Experiment {
   int bootstrap_trials_ = 50;
   std::uint64_t bootstrap_seed_ = 0;
   DemoSet demos_;
+  PreparedValues prepared_;  // the demonstrations' columns of the summary row
   std::shared_ptr<const policies::StrikingModel> model_;
   std::shared_ptr<const BallForecaster> forecaster_;
   std::shared_ptr<PolicyVision> vision_;
