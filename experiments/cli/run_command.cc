@@ -9,6 +9,7 @@
 #include "experiments/harness/atomic_file.h"
 #include "experiments/harness/experiment.h"
 #include "experiments/harness/harness.h"
+#include "experiments/harness/provenance.h"
 #include "experiments/cli/subcommand.h"
 
 namespace ttlab::experiments {
@@ -74,7 +75,7 @@ TTLAB_REGISTER_SUBCOMMAND(
         options.cancel = &g_interrupted;
         std::signal(SIGINT, onInterrupt);
         std::signal(SIGTERM, onInterrupt);
-        const RunSummary summary = runExperimentConfig(options);
+        const RunSummary summary = runRecordingProvenance(options);
         if (summary.cancelled) {
           std::fprintf(stderr,
                        "ttlab: interrupted: %d of %d cells finished; rerun with --resume to "
