@@ -61,11 +61,15 @@ std::string utcNow() {
 }  // namespace
 
 std::string runCommandLine(const RunOptions& options) {
+  // Appended piece by piece: GCC 12 warns falsely (-Wrestrict) on `out += " x" + f()`.
   std::string out = "ttlab run";
-  if (!options.config_text) out += " " + shellQuote(options.config_path);
-  for (const std::string& assignment : options.overrides) out += " --set " + shellQuote(assignment);
-  if (options.seed) out += " --seed " + std::to_string(*options.seed);
-  out += " --out " + shellQuote(options.out_dir);
+  auto arg = [&out](const char* flag, const std::string& value) {
+    out.append(flag).append(value);
+  };
+  if (!options.config_text) arg(" ", shellQuote(options.config_path));
+  for (const std::string& assignment : options.overrides) arg(" --set ", shellQuote(assignment));
+  if (options.seed) arg(" --seed ", std::to_string(*options.seed));
+  arg(" --out ", shellQuote(options.out_dir));
   return out;
 }
 

@@ -211,15 +211,19 @@ std::vector<int> selectColumns(const ReportTable& table, const std::string& colu
 
 std::string markdownTable(const std::vector<std::string>& header,
                           const std::vector<std::vector<std::string>>& rows) {
+  // Appended piece by piece: GCC 12 warns falsely (-Wrestrict) on `md += " " + f() + " |"`.
   std::string md = "|";
-  for (const std::string& h : header) md += " " + cellText(h) + " |";
-  md += "\n|";
+  auto cells = [&md](const std::vector<std::string>& fields) {
+    for (const std::string& f : fields) md.append(" ").append(cellText(f)).append(" |");
+    md.append("\n");
+  };
+  cells(header);
+  md += "|";
   for (std::size_t i = 0; i < header.size(); ++i) md += "---|";
   md += "\n";
   for (const auto& row : rows) {
     md += "|";
-    for (const std::string& cell : row) md += " " + cellText(cell) + " |";
-    md += "\n";
+    cells(row);
   }
   return md;
 }
@@ -390,9 +394,11 @@ std::string renderBench(const std::string& root, const std::string& doc_file, co
   for (const auto& [name, r] : runs) {
     repetitions = std::max(repetitions, r.cpu.size());
     const auto [lo, hi] = std::minmax_element(r.cpu.begin(), r.cpu.end());
-    std::vector<std::string> row = {"`" + name + "`", number4(median(r.real)) + " " + r.unit,
-                                    number4(median(r.cpu)) + " " + r.unit,
-                                    "[" + number4(*lo) + ", " + number4(*hi) + "]"};
+    std::vector<std::string> row = {std::string("`").append(name).append("`"),
+                                    number4(median(r.real)).append(" ").append(r.unit),
+                                    number4(median(r.cpu)).append(" ").append(r.unit),
+                                    std::string("[").append(number4(*lo)).append(", ").append(
+                                        number4(*hi)).append("]")};
     for (const std::string& c : counters) {
       const auto it = r.counters.find(c);
       row.push_back(it == r.counters.end() ? "" : number4(median(it->second)));
@@ -518,11 +524,15 @@ std::string regenerateDocs(const std::string& root, const std::string& doc_file,
   DocsBlock* open = nullptr;
   std::vector<DocsBlock> found;
   int line_no = 0;
+  bool in_fence = false;  // Markers inside ``` code fences are examples, not blocks.
   for (std::string line; std::getline(in, line);) {
     ++line_no;
     const std::string where = doc_file + ":" + std::to_string(line_no) + ":1";
     const std::string t = trim(line);
-    if (t.rfind(kOpen, 0) == 0) {
+    if (open == nullptr && t.rfind("```", 0) == 0) in_fence = !in_fence;
+    if (in_fence) {
+      out += line + "\n";
+    } else if (t.rfind(kOpen, 0) == 0) {
       if (open != nullptr) {
         throw ConfigError(Location{where, 0, 0}, "results",
                           "block opened before the one at line " + std::to_string(open->line) +

@@ -136,6 +136,15 @@ TEST(ResultsDocsTest, ResultBlockShowsChosenColumnsAndRowsWithThesisAndProvenanc
   EXPECT_FALSE(again[0].stale);
 }
 
+TEST(ResultsDocsTest, MarkersInCodeFencesAreExamplesNotBlocks) {
+  TempDir dir;
+  const std::string root = makeRoot(dir);
+  const std::string text = "```\n<!-- results:cov -->\n<!-- /results -->\n```\n";
+  std::vector<DocsBlock> blocks;
+  EXPECT_EQ(regenerateDocs(root, "README.md", text, &blocks), text);
+  EXPECT_TRUE(blocks.empty());
+}
+
 TEST(ResultsDocsTest, MissingResultsGiveAPlaceholderThatNamesTheCommand) {
   TempDir dir;
   const std::string root = makeRoot(dir, false);
