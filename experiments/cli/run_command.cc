@@ -9,6 +9,7 @@
 #include "experiments/harness/atomic_file.h"
 #include "experiments/harness/experiment.h"
 #include "experiments/harness/harness.h"
+#include "experiments/harness/provenance.h"
 #include "experiments/harness/shard.h"
 #include "experiments/cli/subcommand.h"
 
@@ -112,7 +113,9 @@ TTLAB_REGISTER_SUBCOMMAND(
         options.cancel = &g_interrupted;
         std::signal(SIGINT, onInterrupt);
         std::signal(SIGTERM, onInterrupt);
-        return reportRun(*args, runExperimentConfig(options));
+        // A shard writes no summary of its own; provenance belongs to a whole run.
+        return reportRun(*args, args->shard.empty() ? runRecordingProvenance(options)
+                                                    : runExperimentConfig(options));
       };
     });
 
