@@ -62,6 +62,7 @@ ProMPPolicy::ProMPPolicy(std::shared_ptr<const StrikingModel> model,
       rng_(seed),
       conditioned_(model_ ? model_->promp() : throw std::invalid_argument(
                                                   "ProMPPolicy: striking model is null")),
+      pending_conditioned_(model_->promp()),
       executing_(model_->promp()),
       task_ws_(model_->promp().dofs(), model_->promp().basisSize()) {
   const char* where = "ProMPPolicy";
@@ -75,6 +76,8 @@ ProMPPolicy::ProMPPolicy(std::shared_ptr<const StrikingModel> model,
               where, "t0_horizon_s is ", config_.t0_horizon_s, ", t0_step_s ", config_.t0_step_s,
               " and t0_coarse_step_s ", config_.t0_coarse_step_s,
               ", expected positive with t0_coarse_step_s >= t0_step_s");
+  TTLAB_CHECK(std::isfinite(config_.planning_time_s) && config_.planning_time_s >= 0.0, where,
+              "planning_time_s is ", config_.planning_time_s, ", expected >= 0");
   TTLAB_CHECK(config_.min_observations >= 1, where, "min_observations is ",
               config_.min_observations, ", expected >= 1");
   TTLAB_CHECK(config_.forecast_dt_s > 0.0 && config_.control_dt_s > 0.0, where,
@@ -84,6 +87,10 @@ ProMPPolicy::ProMPPolicy(std::shared_ptr<const StrikingModel> model,
 void ProMPPolicy::reset(RobotInterface& robot) {
   observations_.clear();
   plan_ = HitPlan{};
+  pending_plan_ = HitPlan{};
+  pending_ = false;
+  in_force_ = false;
+  planned_observations_ = 0;
   executed_plan_ = HitPlan{};
   plan_count_ = 0;
   executed_ = false;
@@ -112,6 +119,12 @@ int ProMPPolicy::validObservations() const {
 const HitPlan& ProMPPolicy::replan(double now_s, std::span<const BallObservation> observations,
                                    const RobotState& robot) {
   ++plan_count_;
+  plan(now_s, now_s, observations, robot, plan_, conditioned_);
+  return plan_;
+}
+
+void ProMPPolicy::plan(double now_s, double t0_min_s, std::span<const BallObservation> observations,
+                       const RobotState& robot, HitPlan& out, ProMP& conditioned) {
   HitPlan plan;
   plan.planned_at_s = now_s;
   for (const BallObservation& o : observations) plan.observations += o.valid();
@@ -123,14 +136,15 @@ const HitPlan& ProMPPolicy::replan(double now_s, std::span<const BallObservation
   grid.t0_s = now_s;
   grid.dt_s = config_.forecast_dt_s;
   grid.num_steps =
-      static_cast<int>(std::ceil((config_.t0_horizon_s + max_duration) / grid.dt_s)) + 1;
+      static_cast<int>(
+          std::ceil((t0_min_s - now_s + config_.t0_horizon_s + max_duration) / grid.dt_s)) + 1;
   BallForecast forecast;
   try {
     forecast = forecaster_->forecast(observations, grid, config_.forecast_samples, rng_);
   } catch (const std::invalid_argument&) {
     // Unusable input for this model (e.g. too few valid observations yet): no plan this cycle.
-    plan_ = plan;
-    return plan_;
+    out = plan;
+    return;
   }
   const int steps = forecast.numSteps();
   ball_.t_s.resize(steps);
@@ -143,22 +157,23 @@ const HitPlan& ProMPPolicy::replan(double now_s, std::span<const BallObservation
         forecast.cov_WBall_m2[k] + config_.ball_cov_floor_m2 * Eigen::Matrix3d::Identity();
   }
   if (steps < 2) {
-    plan_ = plan;
-    return plan_;
+    out = plan;
+    return;
   }
   // Line 7: t0 (and T) maximising the hitting likelihood, searched from now on.
   // Coarse grid over every duration, then a fine grid around the coarse optimum with its duration:
   // log H is smooth in t0 on the scale of the coarse step (the ball moves ~7 cm in 20 ms while the
   // racket distribution is a few cm wide), at a tenth of the cost of the fine grid everywhere.
   search_.durations_s = config_.durations_s;
-  search_.t0_min_s = now_s;
-  search_.t0_max_s = now_s + config_.t0_horizon_s;
+  search_.t0_min_s = t0_min_s;
+  search_.t0_max_s = t0_min_s + config_.t0_horizon_s;
   search_.t0_steps = static_cast<int>(std::ceil(config_.t0_horizon_s / config_.t0_coarse_step_s)) + 1;
   const HitTimeResult coarse =
       maximiseHittingLikelihood(model_->racketTable(), ball_, search_, config_.hitting);
   search_.durations_s.assign(1, coarse.duration_s);
-  search_.t0_min_s = std::max(now_s, coarse.t0_s - config_.t0_coarse_step_s);
-  search_.t0_max_s = std::min(now_s + config_.t0_horizon_s, coarse.t0_s + config_.t0_coarse_step_s);
+  search_.t0_min_s = std::max(t0_min_s, coarse.t0_s - config_.t0_coarse_step_s);
+  search_.t0_max_s =
+      std::min(t0_min_s + config_.t0_horizon_s, coarse.t0_s + config_.t0_coarse_step_s);
   search_.t0_steps =
       static_cast<int>(std::ceil((search_.t0_max_s - search_.t0_min_s) / config_.t0_step_s)) + 1;
   HitTimeResult best =
@@ -168,8 +183,8 @@ const HitPlan& ProMPPolicy::replan(double now_s, std::span<const BallObservation
   plan.duration_s = best.duration_s;
   plan.log_likelihood = best.log_likelihood;
   if (!std::isfinite(best.log_likelihood)) {
-    plan_ = plan;
-    return plan_;
+    out = plan;
+    return;
   }
   plan.valid = true;
   // The most likely hitting phase: the largest term of eq. 2.16's integrand.
@@ -191,17 +206,36 @@ const HitPlan& ProMPPolicy::replan(double now_s, std::span<const BallObservation
   const double T = plan.duration_s;
   const double z_start = std::clamp((now_s - plan.t0_s) / T, 0.0, 1.0);
   promp.conditionJoint(z_start, Derivative::kPosition, T, robot.q_rad, task_ws_.joint,
-                       conditioned_);
-  const LaplaceInfo info = conditionTaskSpace(conditioned_, model_->kinematics(), plan.z_hit,
+                       conditioned);
+  const LaplaceInfo info = conditionTaskSpace(conditioned, model_->kinematics(), plan.z_hit,
                                               plan.ball_at_hit.mean, plan.ball_at_hit.cov,
-                                              task_ws_, conditioned_);
+                                              task_ws_, conditioned);
   plan.conditioned = info.converged;
-  plan_ = plan;
-  return plan_;
+  out = plan;
 }
 
+void ProMPPolicy::startPlanning(double now_s, const RobotState& robot) {
+  ++plan_count_;
+  planned_observations_ = observations_.size();
+  plan(now_s, now_s + config_.planning_time_s, observations_, robot, pending_plan_,
+       pending_conditioned_);
+  pending_ = true;
+  pending_ready_s_ = now_s + config_.planning_time_s;
+}
+
+bool ProMPPolicy::finishPlanning(double now_s) {
+  if (!pending_ || now_s < pending_ready_s_ - 1e-12) return false;
+  pending_ = false;
+  plan_ = pending_plan_;
+  std::swap(conditioned_, pending_conditioned_);
+  in_force_ = true;
+  return true;
+}
+
+
+
 void ProMPPolicy::update(RobotInterface& robot, BallObserver& observer) {
-  const int added = observer.poll(&observations_);
+  observer.poll(&observations_);
   const double now = robot.time();
   switch (phase_) {
     case PolicyPhase::kMovingToInit:
@@ -212,12 +246,16 @@ void ProMPPolicy::update(RobotInterface& robot, BallObserver& observer) {
       // Line 3: block until the vision system has seen the ball often enough.
       if (validObservations() < config_.min_observations) return;
       phase_ = PolicyPhase::kPlanning;
-      replan(now, observations_, robot.state());
+      startPlanning(now, robot.state());
+      finishPlanning(now);
       break;
     case PolicyPhase::kPlanning:
-      if (config_.replanning && added > 0 &&
-          now - plan_.planned_at_s >= config_.replan_interval_s - 1e-12) {
-        replan(now, observations_, robot.state());
+      finishPlanning(now);
+      // The planner is free and has observations its last cycle did not see.
+      if (config_.replanning && !pending_ && observations_.size() > planned_observations_ &&
+          now - pending_plan_.planned_at_s >= config_.replan_interval_s - 1e-12) {
+        startPlanning(now, robot.state());
+        finishPlanning(now);
       }
       break;
     case PolicyPhase::kExecuting:
@@ -228,6 +266,7 @@ void ProMPPolicy::update(RobotInterface& robot, BallObserver& observer) {
     case PolicyPhase::kDone:
       return;
   }
+  if (!in_force_) return;  // the first cycle is still planning
   if (!plan_.valid) {
     // Without re-planning the one plan failed: the robot does not move for this ball.
     if (!config_.replanning) {

@@ -21,6 +21,12 @@
 // with few basis functions has a non-zero mean velocity at z = 0 even when every demonstration
 // starts at rest, and conditioning that to the arm's zero velocity distorts the whole movement.
 //
+// Planning takes time: a planning cycle started at `now` (on the observations received by then)
+// takes effect only at now + planning_time_s, and no other cycle starts meanwhile (one planner).
+// Until then the previous plan stays in force, and the new plan's t0 is searched from the time it
+// takes effect, since a movement cannot start before it is planned. planning_time_s is a fixed
+// number (not the measured wall clock), so runs stay deterministic.
+//
 // Safety exactly as the thesis: if log H of the plan that would be executed (computed before
 // conditioning) is below `log_likelihood_threshold`, the robot does not move for this ball.
 // Nothing else guards the movement.
@@ -58,6 +64,9 @@ struct ProMPPolicyConfig {
   // With re-planning, the least time between two plans (0: at every new observation; 1/60 s is
   // the thesis's 60 Hz vision rate).
   double replan_interval_s = 0.0;
+  // Time from the start of a planning cycle until its plan can be used. The runner's default is
+  // the forecaster's BM_ReplanCycle median rounded up (experiments/lab/policy_forecasters.h).
+  double planning_time_s = 0.0;
   double forecast_dt_s = 1.0 / 180.0;
   int forecast_samples = 0;     // whole-trajectory samples asked of the forecaster (TVAE: 30)
   double ball_cov_floor_m2 = 1e-6;  // added to the ball covariance (keeps Algorithm 3 well posed)
@@ -113,8 +122,9 @@ class ProMPPolicy final : public Policy {
   void reset(RobotInterface& robot) override;
   void update(RobotInterface& robot, BallObserver& observer) override;
 
-  // Lines 6-8 for the observations so far, at robot time now_s with the arm in state `robot`;
-  // stores and returns the plan. Public for the benchmark (one re-planning cycle) and the tests.
+  // Lines 6-8 for the observations so far, at robot time now_s with the arm in state `robot`
+  // (t0 searched from now_s); stores the plan as the one in force and returns it. Public for the
+  // benchmark (one re-planning cycle) and the tests.
   const HitPlan& replan(double now_s, std::span<const BallObservation> observations,
                         const RobotState& robot);
 
@@ -131,6 +141,13 @@ class ProMPPolicy final : public Policy {
  private:
   void execute(RobotInterface& robot);
   int validObservations() const;
+  // Lines 6-8 with t0 searched from t0_min_s >= now_s, into `out` and `conditioned`.
+  void plan(double now_s, double t0_min_s, std::span<const BallObservation> observations,
+            const RobotState& robot, HitPlan& out, ProMP& conditioned);
+  // Starts a planning cycle now; its plan takes effect after planning_time_s.
+  void startPlanning(double now_s, const RobotState& robot);
+  // Puts a finished cycle's plan in force; true if one did.
+  bool finishPlanning(double now_s);
 
   std::shared_ptr<const StrikingModel> model_;
   std::shared_ptr<const BallForecaster> forecaster_;
@@ -140,6 +157,12 @@ class ProMPPolicy final : public Policy {
   double init_done_s_ = 0.0;
   std::vector<BallObservation> observations_;
   HitPlan plan_;
+  HitPlan pending_plan_;         // the cycle in progress, in force from pending_ready_s_
+  bool pending_ = false;
+  double pending_ready_s_ = 0.0;
+  bool in_force_ = false;               // some cycle's plan is in force
+  std::size_t planned_observations_ = 0;  // observations_ seen by the last cycle started
+  ProMP pending_conditioned_;
   HitPlan executed_plan_;
   int plan_count_ = 0;
   bool executed_ = false;

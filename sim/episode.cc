@@ -12,6 +12,9 @@ Episode::Episode(const EpisodeConfig& config)
   config.gun.validate();
   TTLAB_CHECK(config.max_duration_s > 0.0, kWhere, "max_duration_s is ", config.max_duration_s,
               ", expected > 0");
+  TTLAB_CHECK(config.settle.speed_radps > 0.0 && config.settle.hold_s >= 0.0, kWhere,
+              "settle speed_radps is ", config.settle.speed_radps, " and hold_s ",
+              config.settle.hold_s, ", expected > 0 and >= 0");
   world_ = std::make_unique<World>(config.world);
   const double ratio = 1.0 / (config.control_rate_hz * world_->timestep());
   TTLAB_CHECK(config.control_rate_hz > 0.0 && std::abs(ratio - std::round(ratio)) < 1e-9 && ratio >= 1.0,
@@ -19,6 +22,13 @@ Episode::Episode(const EpisodeConfig& config)
               " does not divide the physics rate ", 1.0 / world_->timestep(), " Hz");
   steps_per_control_ = static_cast<int>(std::round(ratio));
   for (int a = 0; a < 2; ++a) controllers_[a] = std::make_unique<ArmController>(*world_, a, config.gains);
+}
+
+void Episode::setRobotDesired(DesiredFn desired, CommandEndFn command_end) {
+  TTLAB_CHECK(desired && command_end, "Episode::setRobotDesired",
+              "desired and command_end must both be set");
+  desired_ = std::move(desired);
+  command_end_ = std::move(command_end);
 }
 
 GunLaunch Episode::reset(std::mt19937_64& rng) {
@@ -34,6 +44,8 @@ GunLaunch Episode::reset(std::mt19937_64& rng) {
   judge_.reset();
   clock_.reset();
   step_index_ = 0;
+  end_ = EpisodeEnd{};
+  moving_until_s_ = 0.0;
   clipped_ = false;
   over_ = false;
   return launch;
@@ -51,6 +63,7 @@ bool Episode::step() {
       desired.q_rad = config_.park_robot ? config_.opponent_q_rad : w.homeQ(robot());
     }
     clipped_ = controllers_[robot()]->update(w, desired).clipped;
+    if (command_end_) end_.stroke_end_s = command_end_();
     DesiredJoints park;
     park.q_rad = config_.opponent_q_rad;
     controllers_[1 - robot()]->update(w, park);
@@ -60,8 +73,20 @@ bool Episode::step() {
   judge_.observe(w, clipped_);
   CameraFrame frame;
   if (clock_.due(w.time(), w.timestep(), frame) && on_frame_) on_frame_(frame, w);
-  const bool timed_out = w.time() >= config_.max_duration_s - 1e-12;
-  over_ = timed_out || (config_.stop_when_decided && judge_.decided());
+  const double t = w.time();
+  end_.judged_until_s = t;
+  const bool commanding = desired_ && t < end_.stroke_end_s - 1e-12;
+  if (commanding || (w.armQd(robot()).array().abs() > config_.settle.speed_radps).any()) {
+    moving_until_s_ = t;
+  }
+  const bool settled = !commanding && t - moving_until_s_ >= config_.settle.hold_s - 1e-12;
+  const bool at_max = t >= config_.max_duration_s - 1e-12;
+  if (config_.run_full_duration) {
+    over_ = at_max;
+  } else {
+    over_ = at_max || (judge_.decided() && settled);
+    end_.timed_out = at_max && !settled;
+  }
   return !over_;
 }
 

@@ -23,16 +23,18 @@ void Judge::observe(const World& world, bool torque_clipped) {
   const ArmVector q = world.armQ(robot);
   const ArmVector qd = world.armQd(robot);
   const double tol = config_.position_tolerance_rad;
+  const bool was_dangerous = outcome_.dangerous();
   if ((q.array() < ids.q_min_rad.array() - tol).any() || (q.array() > ids.q_max_rad.array() + tol).any()) {
     ++outcome_.position_limit_steps;
   }
   if ((qd.array().abs() > config_.max_speed_radps.array()).any()) ++outcome_.speed_limit_steps;
   if (torque_clipped) ++outcome_.torque_limit_steps;
   if (world.armTouchesTable(robot)) ++outcome_.table_contact_steps;
+  if (!was_dangerous && outcome_.dangerous()) outcome_.first_fault_s = world.time();
 
   const double table_z = world.tableHeight();
   for (const ContactEvent& e : world.stepEvents()) {
-    if (e.surface == Surface::kRacket && e.arm == robot) {
+    if (e.surface == Surface::kRacket && e.arm == robot && !decided_) {
       ++outcome_.racket_hits;
       if (!outcome_.hit) {
         outcome_.hit = true;
@@ -51,6 +53,7 @@ void Judge::observe(const World& world, bool torque_clipped) {
     if (p.y() * side_ < 0.0 && p.z() > table_z) outcome_.crossed_net = true;
   }
   if (world.ballOnFloor()) decided_ = true;
+  if (decided_ && std::isnan(outcome_.decided_time_s)) outcome_.decided_time_s = world.time();
 }
 
 }  // namespace ttlab::sim

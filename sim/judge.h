@@ -4,7 +4,9 @@
 //            having crossed the net plane above the playing surface;
 // plus faults counted as dangerous: a joint outside its position range, faster than its speed
 // limit, a requested torque beyond its limit (the controller clipped it), or any arm / racket geom
-// of that robot touching the table top or the net.
+// of that robot touching the table top or the net. Faults are counted at every observed step,
+// before and after the ball's outcome is decided: the follow-through and the return to the
+// initial posture are part of the executed movement (sim/episode.h judges until the arm rests).
 //
 // Frames: W (models/README.md); robot 0 defends y < 0, robot 1 y > 0. Feed it every physics step.
 #pragma once
@@ -30,8 +32,12 @@ struct JudgeConfig {
 struct EpisodeOutcome {
   bool hit = false;
   bool success = false;
-  int racket_hits = 0;  // all racket contacts of the robot under test (a double hit shows here)
+  // Racket contacts of the robot under test until the outcome is decided (a double hit shows
+  // here; a ball that later bounces back into the racket is not a second stroke).
+  int racket_hits = 0;
   double hit_time_s = std::numeric_limits<double>::quiet_NaN();
+  double decided_time_s = std::numeric_limits<double>::quiet_NaN();  // when decided() became true
+  double first_fault_s = std::numeric_limits<double>::quiet_NaN();   // first faulted step's end
   bool crossed_net = false;  // after the hit
   bool landed = false;       // a table contact after the hit
   Eigen::Vector3d landing_point_W = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());

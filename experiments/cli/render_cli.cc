@@ -192,7 +192,7 @@ int renderEpisode(const std::string& config_path, const std::string& out_dir) {
   episode_config.world.timestep_s = job.timestep_s;
   episode_config.cameras.rate_hz = job.frame_rate_hz;
   episode_config.max_duration_s = job.duration_s;
-  episode_config.stop_when_decided = false;
+  episode_config.run_full_duration = true;
   sim::Episode episode(episode_config);
   std::mt19937_64 rng = makeRng(job.seed, {});
   episode.reset(rng);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "core/check.h"
 #include "core/forecast/ekf_forecaster.h"
@@ -39,6 +40,16 @@ PolicyForecasterSetup PolicyForecasterSetup::read(const Params& p) {
   return s;
 }
 
+double defaultPlanningTimeS(const std::string& kind) {
+  // BM_ReplanCycle medians (CPU): physics PHYS, ekf EKF, promp PROMP, tvae TVAE.
+  if (kind == "physics") return 0.004;
+  if (kind == "ekf") return 0.003;
+  if (kind == "promp") return 0.004;
+  if (kind == "tvae") return 0.001;
+  throw std::invalid_argument("defaultPlanningTimeS: unknown forecaster \"" + kind +
+                              "\", expected physics, ekf, tvae or promp");
+}
+
 std::vector<SampledTrajectory> recordGunFlights(const sim::EpisodeConfig& episode,
                                                 const GeometricVisionModel& vision, int count,
                                                 double duration_s, double min_z_m,
@@ -50,7 +61,7 @@ std::vector<SampledTrajectory> recordGunFlights(const sim::EpisodeConfig& episod
               duration_s, ", expected >= 0 and > 0");
   sim::EpisodeConfig config = episode;
   config.park_robot = true;
-  config.stop_when_decided = false;
+  config.run_full_duration = true;
   config.max_duration_s = duration_s;
   const double dt = 1.0 / config.cameras.rate_hz;
   const int steps = static_cast<int>(std::floor(duration_s / dt + 1e-9)) + 1;

@@ -72,6 +72,12 @@ struct PolicyForecasterSetup {
   static PolicyForecasterSetup read(const Params& p);
 };
 
+// The planning time of one re-planning cycle with forecaster `kind` (policies/promp_policy.h's
+// planning_time_s): the CPU-time median of BM_ReplanCycle/<kind> (experiments/bench/policy_bench.cc,
+// `nice build/bin/policy_bench --benchmark_repetitions=5 --benchmark_filter=Replan`, one core),
+// rounded up to the next millisecond. Throws std::invalid_argument on an unknown kind.
+double defaultPlanningTimeS(const std::string& kind);
+
 // Gun launches in an Episode with the robot parked, observed from the launch (t = 0) at every
 // camera frame for duration_s: entry k at k / rate_hz (NaN = missing, or the ball below
 // min_z_m). Flight i draws from

@@ -56,7 +56,7 @@ PolicyVisionConfig readPolicyVision(const Params& p) {
   c.mode = mode == "geometric"  ? VisionMode::kGeometric
            : mode == "rendered" ? VisionMode::kRendered
                                 : VisionMode::kTruthNoise;
-  c.latency_s = p.number("latency_s", 0.0, 0.0, 0.5);
+  c.latency_s = p.number("latency_s", c.latency_s, 0.0, 0.5);
   c.noise_m = p.number("noise_m", 0.005, 0.0);
   c.miss_prob = p.number("miss_prob", 0.05, 0.0, 1.0);
   c.outlier_prob = p.number("outlier_prob", 0.0, 0.0, 1.0);

@@ -56,7 +56,13 @@ enum class VisionMode { kTruthNoise, kGeometric, kRendered };
 
 struct PolicyVisionConfig {
   VisionMode mode = VisionMode::kTruthNoise;
-  double latency_s = 0.0;
+  // Capture-to-observation latency. The thesis states none for its lab, so this is ours: a VGA
+  // frame's transfer from a GigE camera (640 x 480 x 8-bit Bayer = 307 kB at 1 Gbit/s: 2.5 ms;
+  // each camera on its own link, so the four transfer in parallel) plus the pipeline's CPU cost on
+  // one core: 4 x BM_DetectBallVGA/threads:1 (1.26 ms CPU median) + BM_Consensus/4 (2.2 us) + the
+  // tracker's gate (microseconds), `nice build/bin/vision_bench --benchmark_repetitions=5
+  // --benchmark_filter='DetectBallVGA|Consensus/4$'`. 2.5 + 5.04 + 0.002 = 7.6 ms, rounded up.
+  double latency_s = 0.008;
   // truth_noise
   double noise_m = 0.005;
   double miss_prob = 0.05;

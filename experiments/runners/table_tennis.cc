@@ -25,8 +25,17 @@
 // crossed the net plane above the table), hit_offset_cm (ball centre to blade centre in the face
 // plane at the hit: the controller's tracking error plus the plan's), hit_phase (the executed
 // plan's most likely hitting phase z; NaN for the teacher), obs_rate and obs_error_cm (frames
-// released with a position, and their mean error against the truth). No wall-clock timing:
-// results depend only on the config and seed (the re-planning latency is policy_bench's).
+// released with a position, and their mean error against the truth). The whole executed motion
+// is judged (sim/episode.h): a trial lasts until the ball's outcome is decided, the robot's last
+// command has ended and the arm has settled, or `max_duration_s`; timed_out counts trials that hit
+// that limit with the arm still commanded or moving, stroke_end_s is when the last command ended
+// and judged_until_s when judging stopped (>= stroke_end_s unless timed out).
+//
+// Latencies: a camera frame reaches the policy `vision.latency_s` after its capture
+// (experiments/lab/policy_vision.h) and a planning cycle's plan takes effect `planning_time_s`
+// after it starts (policies/promp_policy.h; default: the forecaster's measured cycle time,
+// experiments/lab/policy_forecasters.h). Both are fixed numbers, not wall-clock measurements:
+// results depend only on the config and seed.
 //
 // bootstrap: {resamples: N, sample_trials: M} (thesis fig. 2.11): N resamples of M trials drawn
 // with replacement from the cell's trials; the cell's summary row (stat "all") gains the
@@ -74,6 +83,7 @@ class SimRobot final : public policies::RobotInterface {
     return {time(), episode_.world().armQ(kRobot), episode_.world().armQd(kRobot)};
   }
   void sendTrajectory(const policies::JointTrajectory& trajectory) override { trajectory_ = trajectory; }
+  double commandEnd() const { return trajectory_.endTime(); }
   sim::DesiredJoints desired(double t_s) const {
     const policies::JointSample s = trajectory_.at(t_s);
     return {s.q_rad, s.qd_radps, s.qdd_radps2};
@@ -156,13 +166,35 @@ class StrokeProbe {
   Eigen::Vector2d landing_ = Eigen::Vector2d::Zero();
 };
 
+// One trial's metrics, in metrics() order.
+TrialRecord trialRecord(const sim::Episode& episode, bool refused, const StrokeProbe& probe) {
+  const sim::EpisodeOutcome& o = episode.judge().outcome();
+  const sim::EpisodeEnd& end = episode.end();
+  TrialRecord record{double(o.hit),
+                     double(o.success),
+                     double(o.dangerous()),
+                     double(refused),
+                     double(o.racket_hits > 1),
+                     double(o.torque_limit_steps > 0),
+                     double(o.speed_limit_steps > 0),
+                     double(o.position_limit_steps > 0),
+                     double(o.table_contact_steps > 0),
+                     double(end.timed_out),
+                     end.stroke_end_s,
+                     end.judged_until_s};
+  probe.append(o, &record);
+  return record;
+}
+
 struct TeacherRun {
   sim::EpisodeOutcome outcome;
+  sim::EpisodeEnd end;
   bool planned = false;
   std::vector<double> t_s;
   std::vector<policies::RobotJoints> q, qd;
   std::vector<BallObservation> ball;
   StrokeProbe probe;
+  TrialRecord record;  // trialRecord() of the episode
 };
 
 // One gun launch returned by the teacher in MuJoCo, recorded at the control rate.
@@ -177,7 +209,8 @@ TeacherRun runTeacher(const Setup& setup, std::mt19937_64& rng, bool record) {
   demo_vision.mode = VisionMode::kTruthNoise;
   const PolicyVision vision(demo_vision);
   VisionObserver observer(vision, rng());
-  episode.setRobotDesired([&](double t) { return robot.desired(t); });
+  episode.setRobotDesired([&](double t) { return robot.desired(t); },
+                          [&] { return robot.commandEnd(); });
   episode.setFrameCallback([&](const sim::CameraFrame& f, const sim::World& w) { observer.onFrame(f, w); });
   TeacherRun run;
   const std::optional<policies::TeacherStroke> stroke =
@@ -198,6 +231,8 @@ TeacherRun runTeacher(const Setup& setup, std::mt19937_64& rng, bool record) {
     }
   }
   run.outcome = episode.judge().outcome();
+  run.end = episode.end();
+  run.record = trialRecord(episode, !run.planned, run.probe);
   run.ball = observer.all();
   return run;
 }
@@ -259,21 +294,6 @@ DemoSet recordDemonstrations(const Setup& setup) {
   return set;
 }
 
-// One trial's metrics, in metrics() order.
-TrialRecord trialRecord(const sim::EpisodeOutcome& o, bool refused, const StrokeProbe& probe) {
-  TrialRecord record{double(o.hit),
-                     double(o.success),
-                     double(o.dangerous()),
-                     double(refused),
-                     double(o.racket_hits > 1),
-                     double(o.torque_limit_steps > 0),
-                     double(o.speed_limit_steps > 0),
-                     double(o.position_limit_steps > 0),
-                     double(o.table_contact_steps > 0)};
-  probe.append(o, &record);
-  return record;
-}
-
 class TableTennis final : public Experiment {
  public:
   explicit TableTennis(const Params& p) {
@@ -297,6 +317,8 @@ class TableTennis final : public Experiment {
     c.min_observations = static_cast<int>(p.integer("min_observations", 12, 3, 1000));
     c.t0_horizon_s = p.number("t0_horizon_s", 0.6, 0.01);
     c.replan_interval_s = p.number("replan_interval_s", 0.0, 0.0);
+    c.planning_time_s =
+        p.number("planning_time_s", defaultPlanningTimeS(setup_.forecaster.kind), 0.0, 0.5);
     c.init_move_s = p.number("init_move_s", 0.05, 0.002);
     setup_.durations_from_demos = !p.has("durations_s");
     if (!setup_.durations_from_demos) c.durations_s = p.numbers("durations_s", std::nullopt, 0.05);
@@ -335,7 +357,7 @@ class TableTennis final : public Experiment {
     bootstrap_trials_ = static_cast<int>(bootstrap.integer("sample_trials", 50, 1, 100000));
     bootstrap_seed_ = static_cast<std::uint64_t>(bootstrap.integer("seed", 0, 0));
     setup_.episode.judge.robot = kRobot;
-    setup_.episode.max_duration_s = p.number("max_duration_s", 2.0, 0.5);
+    setup_.episode.max_duration_s = p.number("max_duration_s", 3.0, 0.5);
   }
 
   std::vector<MetricSpec> metrics() const override {
@@ -348,6 +370,9 @@ class TableTennis final : public Experiment {
             {"speed_fault", MetricSpec::Kind::kRate},
             {"position_fault", MetricSpec::Kind::kRate},
             {"table_fault", MetricSpec::Kind::kRate},
+            {"timed_out", MetricSpec::Kind::kRate},
+            {"stroke_end_s", MetricSpec::Kind::kMean},
+            {"judged_until_s", MetricSpec::Kind::kMean},
             {"hit_offset_cm", MetricSpec::Kind::kMean},
             {"landing_x_m", MetricSpec::Kind::kMean},
             {"landing_y_m", MetricSpec::Kind::kMean},
@@ -442,7 +467,7 @@ class TableTennis final : public Experiment {
   TrialRecord runTrial(std::int64_t trial, std::mt19937_64& rng) const override {
     if (setup_.policy == "teacher") {
       const TeacherRun run = runTeacher(setup_, rng, false);
-      TrialRecord record = trialRecord(run.outcome, !run.planned, run.probe);
+      TrialRecord record = run.record;
       record.insert(record.end(), {std::nan(""), std::nan(""), std::nan("")});
       return record;
     }
@@ -455,7 +480,8 @@ class TableTennis final : public Experiment {
     VisionObserver observer(*vision_, rng(),
                             video ? out_dir_ + "/" + setup_.vision.video_file : std::string());
     policies::ProMPPolicy policy(model_, forecaster_, setup_.promp, rng());
-    episode.setRobotDesired([&](double t) { return robot.desired(t); });
+    episode.setRobotDesired([&](double t) { return robot.desired(t); },
+                          [&] { return robot.commandEnd(); });
     episode.setFrameCallback([&](const sim::CameraFrame& f, const sim::World& w) { observer.onFrame(f, w); });
     policy.reset(robot);
     StrokeProbe probe;
@@ -464,7 +490,7 @@ class TableTennis final : public Experiment {
       observer.setNow(episode.world().time());
       policy.update(robot, observer);
     }
-    TrialRecord record = trialRecord(episode.judge().outcome(), !policy.executed(), probe);
+    TrialRecord record = trialRecord(episode, !policy.executed(), probe);
     record.push_back(policy.executed() ? policy.executedPlan().z_hit : std::nan(""));
     record.push_back(observer.frames() > 0 ? double(observer.positions()) / observer.frames()
                                            : std::nan(""));

@@ -40,7 +40,10 @@ struct Episode {
 // Runs one ball: the policy is updated every 2 ms control tick for 3 s; the ball is launched at
 // t = 1.2 s, after the move to the initial state.
 struct EpisodeResult {
-  std::vector<HitPlan> plans;  // every distinct plan, in order
+  std::vector<HitPlan> plans;  // every plan that came into force, in order
+  int cycles = 0;              // planning cycles started
+  // Least time between a plan's cycle start and a tick it was in force at.
+  double min_plan_lag_s = std::numeric_limits<double>::infinity();
   bool executed = false;
   bool refused = false;
   double racket_ball_distance_at_hit_m = std::numeric_limits<double>::infinity();
@@ -68,15 +71,19 @@ EpisodeResult runEpisode(const ProMPPolicyConfig& config, std::uint64_t seed,
   ProMPPolicy policy(model, model_of_ball, config, seed);
   policy.reset(robot);
   EpisodeResult result;
-  int plans_seen = 0;
+  double last_planned_at_s = -1.0;
   std::size_t sent_before = 0;
   for (int tick = 0; tick < 1500; ++tick) {
     sent_before = robot.sent().size();
     const RobotState before = robot.state();
     policy.update(robot, observer);
-    if (policy.planCount() != plans_seen) {
-      plans_seen = policy.planCount();
+    if (policy.planCount() > 0 && policy.plan().planned_at_s != last_planned_at_s &&
+        policy.plan().observations > 0) {
+      last_planned_at_s = policy.plan().planned_at_s;
       result.plans.push_back(policy.plan());
+    }
+    if (!result.plans.empty()) {
+      result.min_plan_lag_s = std::min(result.min_plan_lag_s, robot.time() - policy.plan().planned_at_s);
     }
     if (robot.sent().size() > sent_before && policy.executed() && !result.executed) {
       result.executed = true;
@@ -87,6 +94,7 @@ EpisodeResult runEpisode(const ProMPPolicyConfig& config, std::uint64_t seed,
     robot.advance(0.002);
   }
   result.refused = policy.refused();
+  result.cycles = policy.planCount();
   if (result.executed) {
     const TeacherArm arm = defaultTeacherArm();
     const WamKinematics kin(arm.kinematics);
@@ -156,6 +164,28 @@ TEST(ProMPPolicy, ReplanningUpdatesThePlanAndMeetsTheBall) {
   // What remains is the mock's bias at the last plan, 19 cm x 12 / n with n ~ 65: ~3.5 cm.
   EXPECT_LT(with / 4, 0.035);
   EXPECT_LT(with, 0.5 * without);
+}
+
+TEST(ProMPPolicy, APlanTakesEffectOnlyAfterItsPlanningTime) {
+  ProMPPolicyConfig config = baseConfig();
+  config.replanning = true;
+  const EpisodeResult instant = runEpisode(config, 3, "physics");
+  config.planning_time_s = 0.01;  // five control ticks
+  const EpisodeResult slow = runEpisode(config, 3, "physics");
+  ASSERT_TRUE(instant.executed && slow.executed);
+  // Without planning time a plan is in force at the tick that started it.
+  EXPECT_EQ(instant.min_plan_lag_s, 0.0);
+  // With it, never before planning_time_s has passed (ticks are 2 ms, so exactly 10 ms is
+  // reachable; 1e-9 for the clock's rounding), and no movement starts before it was planned.
+  EXPECT_GE(slow.min_plan_lag_s, 0.01 - 1e-9);
+  EXPECT_GE(slow.executed_plan.t0_s, slow.executed_plan.planned_at_s + 0.01 - 1e-9);
+  // One planner: cycles do not overlap, so at most one starts per 10 ms while one runs per new
+  // observation (180 Hz) without planning time.
+  EXPECT_LT(slow.cycles, instant.cycles);
+  const double planning_span_s = slow.executed_plan.planned_at_s - slow.plans.front().planned_at_s;
+  EXPECT_LE(slow.plans.size(), planning_span_s / 0.01 + 1.0 + 1e-9);
+  // And the stroke still meets the ball (as ReplanningExecutesAStrokeThatMeetsTheBall).
+  EXPECT_LT(slow.racket_ball_distance_at_hit_m, 0.05);
 }
 
 TEST(ProMPPolicy, RefusesBelowTheLikelihoodThreshold) {

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "core/random.h"
 #include "tests/sim/mujoco_fixture.h"
 
@@ -76,6 +78,112 @@ TEST_F(EpisodeTest, NoDoubleHitsOverManyGunBalls) {
     EXPECT_FALSE(o.dangerous()) << trial;
   }
   EXPECT_GE(hits, 5);
+}
+
+// A minimum-jerk move from `from` to `to` over [t_start, t_start + T].
+DesiredJoints minimumJerk(const ArmVector& from, const ArmVector& to, double t_start, double T,
+                          double t) {
+  const double s = std::clamp((t - t_start) / T, 0.0, 1.0);
+  const ArmVector d = to - from;
+  DesiredJoints out;
+  out.q_rad = from + s * s * s * (10.0 - 15.0 * s + 6.0 * s * s) * d;
+  out.qd_radps = 30.0 * s * s * (1.0 - s) * (1.0 - s) / T * d;
+  out.qdd_radps2 = 60.0 * s * (1.0 - s) * (1.0 - 2.0 * s) / (T * T) * d;
+  return out;
+}
+
+TEST_F(EpisodeTest, RacketDrivenIntoTheTableAfterACleanReturnIsDangerous) {
+  // The thesis's example of a dangerous movement, after the ball's outcome is decided: the racket
+  // returns a ball cleanly over the net, and once the ball has landed on the opponent's half the
+  // arm folds forward until the racket hits the table. Judging only up to the ball's outcome would
+  // call this stroke safe.
+  EpisodeConfig config;
+  config.max_duration_s = 4.0;
+  Episode episode(config);
+  std::mt19937_64 rng = makeRng(1, {0});
+  episode.reset(rng);
+  World& w = episode.world();
+  ArmVector q_hit = w.homeQ(0);
+  q_hit[5] = -0.6;  // face normal (0, 0.70, 0.71): returns the ball at 45 degrees (judge_test.cc)
+  w.setArmState(0, q_hit, ArmVector::Zero());
+  w.forward();
+  const Eigen::Isometry3d X_WR = w.racketPose(0);
+  Eigen::Vector3d n = X_WR.linear().col(2);
+  if (n.y() < 0.0) n = -n;
+  BallState ball;
+  ball.v_W = -5.0 * n;
+  ball.p_W = X_WR.translation() + 0.3 * n;
+  w.setBall(ball);
+  w.forward();
+  ArmVector q_table = q_hit;
+  q_table[1] = 1.6;  // the shoulder folded forward: the racket rests on the table (judge_test.cc)
+  const double t_swing_s = 1.3, swing_s = 0.6;
+  episode.setRobotDesired(
+      [&](double t) { return minimumJerk(q_hit, q_table, t_swing_s, swing_s, t); },
+      [&] { return t_swing_s + swing_s; });
+  episode.run();
+  const EpisodeOutcome& o = episode.judge().outcome();
+  EXPECT_TRUE(o.hit);
+  EXPECT_EQ(o.racket_hits, 1);
+  EXPECT_TRUE(o.success);
+  // The outcome was decided before the swing began, and the fault came after it.
+  EXPECT_LT(o.decided_time_s, t_swing_s);
+  EXPECT_TRUE(o.dangerous());
+  EXPECT_GT(o.table_contact_steps, 0);
+  EXPECT_GT(o.first_fault_s, t_swing_s);
+  // Judged until the commanded motion ended and the arm rested on the table.
+  EXPECT_FALSE(episode.end().timed_out);
+  EXPECT_DOUBLE_EQ(episode.end().stroke_end_s, t_swing_s + swing_s);
+  EXPECT_GE(episode.end().judged_until_s, t_swing_s + swing_s + config.settle.hold_s - 1e-9);
+  EXPECT_LT(episode.end().judged_until_s, config.max_duration_s);
+}
+
+TEST_F(EpisodeTest, EndsOnlyOnceTheBallIsDecidedAndTheArmHasSettled) {
+  // A command that outlives the ball: a slow move away from home and back, the ball gone long
+  // before it ends. The episode ends hold_s after the arm came to rest, not at the ball's outcome.
+  EpisodeConfig config;
+  Episode episode(config);
+  std::mt19937_64 rng = makeRng(3, {0});
+  episode.reset(rng);
+  const ArmVector home = episode.world().homeQ(0);
+  ArmVector away = home;
+  away[0] += 0.3;
+  episode.setRobotDesired(
+      [&](double t) {
+        return t < 1.0 ? minimumJerk(home, away, 0.0, 1.0, t) : minimumJerk(away, home, 1.0, 1.0, t);
+      },
+      [] { return 2.0; });
+  episode.run();
+  const EpisodeOutcome& o = episode.judge().outcome();
+  EXPECT_FALSE(o.dangerous());
+  EXPECT_LT(o.decided_time_s, 2.0);
+  EXPECT_FALSE(episode.end().timed_out);
+  // Settled within 0.2 s of the command's end (a slow move ends well inside the settle speed).
+  EXPECT_GE(episode.end().judged_until_s, 2.0 + config.settle.hold_s - 1e-9);
+  EXPECT_LT(episode.end().judged_until_s, 2.0 + config.settle.hold_s + 0.2);
+}
+
+TEST_F(EpisodeTest, ACommandStillRunningAtTheMaximumDurationIsATimeout) {
+  EpisodeConfig config;
+  config.max_duration_s = 1.5;
+  Episode episode(config);
+  std::mt19937_64 rng = makeRng(3, {0});
+  episode.reset(rng);
+  const ArmVector home = episode.world().homeQ(0);
+  ArmVector away = home;
+  away[0] += 0.3;
+  episode.setRobotDesired([&](double t) { return minimumJerk(home, away, 0.0, 3.0, t); },
+                          [] { return 3.0; });
+  episode.run();
+  EXPECT_TRUE(episode.end().timed_out);
+  EXPECT_NEAR(episode.end().judged_until_s, 1.5, 1e-9);
+  EXPECT_DOUBLE_EQ(episode.end().stroke_end_s, 3.0);
+}
+
+TEST_F(EpisodeTest, ADesiredTrajectoryNeedsItsEnd) {
+  Episode episode(EpisodeConfig{});
+  EXPECT_THROW(episode.setRobotDesired([](double) { return DesiredJoints{}; }, nullptr),
+               std::invalid_argument);
 }
 
 TEST_F(EpisodeTest, CameraFramesAreTimestampedAndCarryExactGroundTruth) {

@@ -29,7 +29,7 @@ Flight observeOneBall(const PolicyVisionConfig& config, std::uint64_t seed,
   sim::EpisodeConfig episode_config;
   episode_config.park_robot = true;
   episode_config.max_duration_s = 1.2;
-  episode_config.stop_when_decided = false;
+  episode_config.run_full_duration = true;
   sim::Episode episode(episode_config);
   std::mt19937_64 rng = makeRng(seed, {});
   episode.reset(rng);
