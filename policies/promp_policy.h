@@ -6,10 +6,11 @@
 //        time t0 (and the duration T among the candidates) maximising the hitting likelihood
 //        H(t0, T) of eq. 2.16 under the hitting-time prior, and condition the ProMP in task space
 //        (Algorithm 3) on the ball's distribution at the most likely hitting phase. With
-//        re-planning this repeats at every update that brought new observations; without it the
-//        first plan is the only one (the robot "closes its eyes"). Planning ends when t0 arrives:
-//        the t0 search starts at the current time, so the optimum sits at "now" exactly when the
-//        movement must start;
+//        re-planning this repeats whenever the planner is free and observations arrived since
+//        its last cycle (at most every replan_interval_s); without it the first plan is the only
+//        one (the robot "closes its eyes"). Planning ends when t0 arrives: the t0 search starts
+//        when the plan takes effect, so the optimum sits at "now" exactly when the movement must
+//        start;
 //   10: condition the planned ProMP in joint space on the measured q and qd at the current phase;
 //   11: execute its mean trajectory, then return to the initial state.
 // One addition to line 8: before the task-space conditioning, the ProMP is conditioned on the

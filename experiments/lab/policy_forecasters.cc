@@ -41,11 +41,12 @@ PolicyForecasterSetup PolicyForecasterSetup::read(const Params& p) {
 }
 
 double defaultPlanningTimeS(const std::string& kind) {
-  // BM_ReplanCycle medians (CPU): physics PHYS, ekf EKF, promp PROMP, tvae TVAE.
+  // BM_ReplanCycle/0..3 CPU medians of 5: physics 3.84 ms, ekf 3.39 ms, ball ProMP 6.17 ms,
+  // TVAE 1.00 ms (shown to two decimals, so taken as just above 1 ms).
   if (kind == "physics") return 0.004;
-  if (kind == "ekf") return 0.003;
-  if (kind == "promp") return 0.004;
-  if (kind == "tvae") return 0.001;
+  if (kind == "ekf") return 0.004;
+  if (kind == "promp") return 0.007;
+  if (kind == "tvae") return 0.002;
   throw std::invalid_argument("defaultPlanningTimeS: unknown forecaster \"" + kind +
                               "\", expected physics, ekf, tvae or promp");
 }

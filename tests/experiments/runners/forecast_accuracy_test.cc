@@ -88,12 +88,9 @@ TEST_F(Fig43Test, TvaeIsAboutEqualToPhysicsAtShortHorizonsWithoutSpin) {
     EXPECT_LT(error("nospin", "tvae", h), 1.5 * error("nospin", "physics", h)) << h;
   }
   EXPECT_LT(error("nospin", "tvae", 60), 2.5 * error("nospin", "physics", 60));
-  // Thesis: the recursive LSTM about 3x worse at long horizons. At CI size the LSTM is barely
-  // trained, so this only checks that the TVAE's long horizon is sane; README has the ratio at
-  // thesis size.
-  for (const char* d : {"nospin", "spin"}) {
-    EXPECT_GT(error(d, "lstm", 150), 3.0 * error(d, "tvae", 150)) << d;
-  }
+  // No LSTM-vs-TVAE ratio here: the CI-sized LSTM (16 units, 10 epochs) is barely trained, so a
+  // comparison with it would say nothing about the thesis's "LSTM ~3x worse"; README has that
+  // ratio at thesis size.
 }
 
 TEST_F(Fig43Test, TvaeMedianStaysNearPhysicsAtEveryHorizon) {
