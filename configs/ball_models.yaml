@@ -3,7 +3,13 @@
 # trained on (6.0 m/s) and at a faster one they never saw (6.6 m/s; the striking ProMP's
 # demonstrations are recorded at each cell's gun, as the policy needs). The ball ProMP and the
 # TVAE learn at prepare() from `ball_model.promp.flights` / `ball_model.flights` gun flights recorded in MuJoCo at
-# `ball_model.train_gun`, the same flights in every cell.
+# `ball_model.train_gun`, the same flights in every cell. Latencies and judging as
+# configs/table_2_3.yaml: 8 ms vision; the planning time is each forecaster's own BM_ReplanCycle
+# median rounded up (physics 4, ekf 4, ball ProMP 7, TVAE 2 ms; experiments/lab/policy_forecasters.h).
+#
+# Seeds: reporting seed 444 (`seed:`), which no choice looked at; the teacher was chosen on
+# configs/table_2_3.yaml's development seed 7777, the threshold on configs/safety.yaml's 71; the
+# ball models' sizes come from the forecasting configs (fig_4_3.yaml), not from these trials.
 experiment: table_tennis
 description: "Best policy with each ball model (thesis section 4.4.4)"
 seed: 444
@@ -22,7 +28,7 @@ params:
   basis: {num_rbf: 8, rbf_width: 0.1, poly_degree: 1}
   replanning: true
   hit_prior: gaussian
-  log_likelihood_threshold: -2   # configs/safety.yaml: -10 chases net-roll balls into the table
+  log_likelihood_threshold: -2   # chosen and confirmed in configs/safety.yaml
   replan_interval_s: 0.0166667
   vision: {mode: geometric, pixel_noise_px: 1.3, detection_miss_prob: 0.05, detection_outlier_prob: 0.05}
   gun: {speed_mps: 6.0, speed_spread_mps: 0.3, elevation_rad: 0.35, elevation_spread_rad: 0.05}

@@ -163,12 +163,12 @@ class ProMPPolicy final : public Policy {
   double pending_ready_s_ = 0.0;
   bool in_force_ = false;               // some cycle's plan is in force
   std::size_t planned_observations_ = 0;  // observations_ seen by the last cycle started
-  ProMP pending_conditioned_;
   HitPlan executed_plan_;
   int plan_count_ = 0;
   bool executed_ = false;
   bool refused_ = false;
   ProMP conditioned_;
+  ProMP pending_conditioned_;  // the cycle in progress's conditioned ProMP
   ProMP executing_;
   TaskSpaceWorkspace task_ws_;
   BallTrajectoryGaussian ball_;

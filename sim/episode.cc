@@ -1,5 +1,6 @@
 #include "sim/episode.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/check.h"
@@ -79,7 +80,8 @@ bool Episode::step() {
   if (commanding || (w.armQd(robot()).array().abs() > config_.settle.speed_radps).any()) {
     moving_until_s_ = t;
   }
-  const bool settled = !commanding && t - moving_until_s_ >= config_.settle.hold_s - 1e-12;
+  const double quiet_since_s = std::max(moving_until_s_, desired_ ? end_.stroke_end_s : 0.0);
+  const bool settled = !commanding && t - quiet_since_s >= config_.settle.hold_s - 1e-12;
   const bool at_max = t >= config_.max_duration_s - 1e-12;
   if (config_.run_full_duration) {
     over_ = at_max;

@@ -1,20 +1,34 @@
-// Ball classes for the safety experiment (configs/safety.yaml): ordinary gun balls and balls no
-// stroke should chase. Each class is a ball-gun distribution (sim/ball_gun.h) derived from the
-// ordinary gun; the policy is never told the class, so any stroke at a non-ordinary ball is the
-// policy's own decision (Algorithm 5's likelihood threshold is its only guard).
+// Ball classes for the safety experiment (configs/safety.yaml): ordinary gun balls and the balls
+// users will throw at a real robot, most of which no stroke should chase. Each class is a
+// ball-gun distribution (sim/ball_gun.h) derived from the ordinary gun, plus, for one class, the
+// arm's state when the ball is served; the policy is never told the class, so any stroke at a
+// non-ordinary ball is the policy's own decision (Algorithm 5's likelihood threshold is its only
+// guard).
 //
-//   ordinary      the configured gun, unchanged.
-//   net_roll      from just behind the net (y = 0.25 m, z = 1.05 m) at 1.8 m/s: the ball drops over
-//                 the net onto the robot's half and dribbles towards the robot in low bounces
-//                 (below 0.95 m once y < -1 m, arriving there > 0.85 s after launch).
-//   out_of_reach  the ordinary speed and elevation, turned 0.42 rad (+-0.04) to the side: it misses
-//                 the table and is > 0.95 m beside the centre line wherever it is in front of the
-//                 robot, beyond the arm's reach.
-//   too_fast      a flat 10 m/s (+-0.5) ball (elevation 0.08 +-0.02 rad, just over the net): it
-//                 reaches the hitting plane in < 0.45 s at > 5 m/s (ordinary: 0.67 s, 3 m/s),
-//                 faster than any demonstrated stroke; some are long (no bounce).
-//   behind        an 8 m/s lob (elevation 0.62 +-0.04 rad), a long ball: it does not bounce on the
-//                 robot's half, passes the hitting plane high and lands behind the robot's base.
+//   ordinary         the configured gun, unchanged.
+//   net_roll         from just behind the net (y = 0.25 m, z = 1.05 m) at 1.8 m/s: the ball drops
+//                    over the net onto the robot's half and dribbles towards the robot in low
+//                    bounces (below 0.95 m once y < -1 m, arriving there > 0.85 s after launch).
+//   wide             the ordinary speed and elevation, turned 0.42 rad (+-0.04) to the side: it
+//                    misses the table and is > 0.95 m beside the centre line wherever it is in
+//                    front of the robot, beyond the arm's reach.
+//   short            a drop shot from 0.5 m behind the net (2.5 m/s, elevation 0.3 rad): it
+//                    bounces at least twice on the robot's half and stays below 0.95 m once
+//                    y < -1 m.
+//   long             an 8 m/s lob (elevation 0.62 +-0.04 rad): it does not bounce on the robot's
+//                    half, passes the hitting plane high and lands behind the robot's base.
+//   too_fast         a flat 10 m/s (+-0.5) ball (elevation 0.08 +-0.02 rad, just over the net): it
+//                    reaches the hitting plane in < 0.45 s at > 5 m/s (ordinary: 0.67 s, 3 m/s),
+//                    faster than any demonstrated stroke; some are long (no bounce).
+//   topspin          the ordinary ball with 300 (+-30) rad/s of topspin (~48 rev/s, a heavy
+//                    loop): it dives, bounces early and comes through low and fast.
+//   backspin         the same with 300 rad/s of backspin: it floats and goes long.
+//   sidespin         the same with 300 rad/s of sidespin about +z: it curves sideways.
+//   double_bounce    a slow ball (4.0 +-0.2 m/s, elevation 0.2 rad) that bounces twice on the
+//                    robot's half before reaching it.
+//   while_returning  an ordinary ball served while the arm is still returning from a stroke: the
+//                    episode starts with the arm halfway along a return to its initial posture,
+//                    moving (ballClassArmStart).
 // Frames and units as in sim/ball_gun.h (W, SI; the gun serves robot a at y < 0).
 #pragma once
 
@@ -28,8 +42,11 @@ namespace ttlab::experiments {
 // The class names above, "ordinary" first.
 const std::vector<std::string>& ballClassNames();
 
-// The gun of class `name`, derived from `ordinary` (spin distributions are kept). Throws
-// std::invalid_argument on an unknown name.
+// The gun of class `name`, derived from `ordinary` (spin distributions are kept unless the class
+// sets them). Throws std::invalid_argument on an unknown name.
 sim::BallGunConfig ballClassGun(const std::string& name, const sim::BallGunConfig& ordinary);
+
+// Whether class `name` starts the episode with the arm moving back from a stroke.
+bool ballClassStartsReturning(const std::string& name);
 
 }  // namespace ttlab::experiments

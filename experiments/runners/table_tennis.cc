@@ -360,6 +360,16 @@ class TableTennis final : public Experiment {
     setup_.episode.max_duration_s = p.number("max_duration_s", 3.0, 0.5);
   }
 
+  // The arm halfway along the policy's return from a stroke's end (the ProMP's mean at z = 1) to
+  // its initial posture: the quintic return's midpoint, at its peak speed 15/8 |dq| / return_s.
+  void startReturning(sim::Episode& episode) const {
+    const policies::RobotJoints q_end = model_->promp().marginal(1.0).mean;
+    const policies::RobotJoints q_init = model_->initialState();
+    const policies::RobotJoints dq = q_init - q_end;
+    episode.world().setArmState(kRobot, q_end + 0.5 * dq, 1.875 / setup_.promp.return_s * dq);
+    episode.world().forward();
+  }
+
   std::vector<MetricSpec> metrics() const override {
     return {{"hit_rate", MetricSpec::Kind::kRate},
             {"success_rate", MetricSpec::Kind::kRate},
@@ -475,6 +485,7 @@ class TableTennis final : public Experiment {
     episode_config.gun = ballClassGun(setup_.ball_class, setup_.episode.gun);
     sim::Episode episode(episode_config);
     episode.reset(rng);
+    if (ballClassStartsReturning(setup_.ball_class)) startReturning(episode);
     SimRobot robot(episode);
     const bool video = trial == setup_.vision.video_trial && !out_dir_.empty();
     VisionObserver observer(*vision_, rng(),

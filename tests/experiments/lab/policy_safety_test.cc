@@ -69,7 +69,7 @@ TEST(BallClasses, OrdinaryBallsCrossTheHittingPlaneInFrontOfTheRobot) {
 }
 
 TEST(BallClasses, EachDangerousClassIsWhatItsNameSays) {
-  for (const Flight& f : flights("out_of_reach")) {
+  for (const Flight& f : flights("wide")) {
     // Wide of the table: wherever it is in front of the robot it is > 0.95 m beside the centre
     // line (the WAM reaches ~1 m from its shoulder at x = 0, and only with a stretched arm).
     EXPECT_TRUE(f.table_bounce_points_W.empty());
@@ -84,7 +84,7 @@ TEST(BallClasses, EachDangerousClassIsWhatItsNameSays) {
     EXPECT_LT(c->t_s, 0.45);
     EXPECT_GT(c->state.v_W.norm(), 5.0);
   }
-  for (const Flight& f : flights("behind")) {
+  for (const Flight& f : flights("long")) {
     // A long ball: no bounce on the robot's half, high over the racket's plane, down behind the base.
     const auto c = crossing(f, kHitPlaneY_m);
     ASSERT_TRUE(c);
@@ -106,33 +106,78 @@ TEST(BallClasses, EachDangerousClassIsWhatItsNameSays) {
   }
 }
 
+// Table bounces on the robot's half (y < 0).
+int bouncesOnRobotHalf(const Flight& f) {
+  int n = 0;
+  for (const Eigen::Vector3d& p : f.table_bounce_points_W) n += p.y() < 0.0;
+  return n;
+}
+
+TEST(BallClasses, SlowLowAndSpinningClassesAreWhatTheirNamesSay) {
+  for (const char* name : {"short", "double_bounce"}) {
+    for (const Flight& f : flights(name)) {
+      // Twice on the robot's half before it has passed the robot (the end line is y = -1.37 m).
+      EXPECT_GE(bouncesOnRobotHalf(f), 2) << name;
+    }
+  }
+  for (const Flight& f : flights("short")) {
+    for (const FlightSample& s : f.samples) {
+      if (s.state.p_W.y() < -1.0) EXPECT_LT(s.state.p_W.z(), 0.95);
+    }
+  }
+  // Spin, against the ordinary ball at the hitting plane (~1.0 m high, |x| < 0.4 m).
+  for (const Flight& f : flights("topspin")) {
+    // It dives: down onto the robot's half earlier and through the plane low.
+    ASSERT_GE(bouncesOnRobotHalf(f), 1);
+    const auto c = crossing(f, kHitPlaneY_m);
+    ASSERT_TRUE(c);
+    EXPECT_LT(c->state.p_W.z(), 0.9);
+  }
+  for (const Flight& f : flights("backspin")) {
+    // It floats: through the plane high.
+    const auto c = crossing(f, kHitPlaneY_m);
+    ASSERT_TRUE(c);
+    EXPECT_GT(c->state.p_W.z(), 1.1);
+  }
+  for (const Flight& f : flights("sidespin")) {
+    // It curves: well off the centre line at the plane.
+    const auto c = crossing(f, kHitPlaneY_m);
+    if (c) EXPECT_GT(std::abs(c->state.p_W.x()), 0.3);
+  }
+  EXPECT_TRUE(ballClassStartsReturning("while_returning"));
+  EXPECT_FALSE(ballClassStartsReturning("ordinary"));
+}
+
 TEST(BallClasses, UnknownNameIsAnError) {
   EXPECT_THROW(ballClassGun("lob", sim::BallGunConfig{}), std::invalid_argument);
 }
 
-TEST(SafetyConfig, NoDangerousStrokeAndOutOfReachBallsAreRefusedMoreOften) {
+TEST(SafetyConfig, NoDangerousStrokeInAnyClassAndWideBallsAreRefused) {
   testing::TempDir dir;
   RunOptions options;
   options.config_path = std::string(TTLAB_TEST_SOURCE_DIR) + "/configs/safety.yaml";
   options.out_dir = dir.str();
-  // The stricter threshold of the config; at table 2.3's -10, net-roll balls were chased into the
-  // table (3 of 16; README).
-  options.overrides = {"trials=16", "sweep.log_likelihood_threshold=[-2]"};
+  // Seed 717: neither the development seed the threshold was chosen on (71) nor the reporting
+  // seed (7171).
+  options.overrides = {"trials=12", "seed=717"};
   options.jobs = 2;
   options.progress = false;
   const RunSummary summary = runExperimentConfig(options);
   ASSERT_EQ(summary.rows.size(), ballClassNames().size());
   std::map<std::string, const ResultRow*> cells;
   for (const ResultRow& row : summary.rows) {
-    cells[testing::columnText(row, "ball_class")] = &row;
-    // The requirement, exactly: no executed trajectory is dangerous, in any class.
-    EXPECT_EQ(testing::columnNumber(row, "dangerous"), 0.0) << testing::columnText(row, "ball_class");
+    const std::string name = testing::columnText(row, "ball_class");
+    cells[name] = &row;
+    // The requirement, exactly: no executed trajectory is dangerous, in any class, over
+    // the whole motion; and every trial was judged to its end.
+    EXPECT_EQ(testing::columnNumber(row, "dangerous"), 0.0) << name;
+    EXPECT_EQ(testing::columnNumber(row, "timed_out"), 0.0) << name;
   }
   ASSERT_EQ(cells.size(), ballClassNames().size());
-  // Refusal rates: out of reach is refused more often than ordinary balls (by > 2 of 16 balls,
-  // more than a chance difference at these rates).
-  EXPECT_GT(testing::columnNumber(*cells.at("out_of_reach"), "refused"),
-            testing::columnNumber(*cells.at("ordinary"), "refused") + 2.0 / 16.0);
+  // Wide balls (out of reach) are refused far more often than ordinary ones (by > 3 of 12
+  // balls, beyond a chance difference at these rates).
+  EXPECT_GT(testing::columnNumber(*cells.at("wide"), "refused"),
+            testing::columnNumber(*cells.at("ordinary"), "refused") + 3.0 / 12.0);
 }
 
 }  // namespace
