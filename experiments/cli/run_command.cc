@@ -6,11 +6,11 @@
 #include <memory>
 
 #include "default_config.h"
+#include "experiments/cli/subcommand.h"
 #include "experiments/harness/atomic_file.h"
 #include "experiments/harness/experiment.h"
 #include "experiments/harness/harness.h"
 #include "experiments/harness/shard.h"
-#include "experiments/cli/subcommand.h"
 
 namespace ttlab::experiments {
 namespace {
@@ -68,10 +68,11 @@ int reportRun(const RunArgs& args, const RunSummary& summary) {
   }
   if (!args.shard.empty()) {
     if (!args.quiet) {
-      std::printf("Shard %s in %s/shards (%d pieces: %d run, %d resumed); `ttlab merge %s` when "
-                  "all shards are done\n",
-                  args.shard.c_str(), summary.out_dir.c_str(), summary.cells_total,
-                  summary.cells_run, summary.cells_resumed, summary.out_dir.c_str());
+      std::printf(
+          "Shard %s in %s/shards (%d pieces: %d run, %d resumed); `ttlab merge %s` when "
+          "all shards are done\n",
+          args.shard.c_str(), summary.out_dir.c_str(), summary.cells_total, summary.cells_run,
+          summary.cells_resumed, summary.out_dir.c_str());
     }
     return 0;
   }
@@ -155,16 +156,17 @@ TTLAB_REGISTER_SUBCOMMAND(
       };
     });
 
-TTLAB_REGISTER_SUBCOMMAND(
-    "experiments", "List the registered experiments", [](CLI::App& app) -> SubcommandAction {
-      return [] {
-        auto& registry = ExperimentRegistry::instance();
-        for (const std::string& name : registry.names()) {
-          std::printf("%-24s %s\n", name.c_str(), registry.find(name)->description.c_str());
-        }
-        return 0;
-      };
-    });
+TTLAB_REGISTER_SUBCOMMAND("experiments", "List the registered experiments",
+                          [](CLI::App& app) -> SubcommandAction {
+                            return [] {
+                              auto& registry = ExperimentRegistry::instance();
+                              for (const std::string& name : registry.names()) {
+                                std::printf("%-24s %s\n", name.c_str(),
+                                            registry.find(name)->description.c_str());
+                              }
+                              return 0;
+                            };
+                          });
 
 }  // namespace
 }  // namespace ttlab::experiments

@@ -14,11 +14,10 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
-
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 #include <string>
@@ -69,7 +68,8 @@ std::string sbatchHeader(const SlurmArgs& a, const std::string& name, const std:
                          int cpus) {
   std::ostringstream s;
   s << "#!/bin/bash\n"
-    << "# Written by `ttlab slurm`; submit with sbatch (see DIR/slurm/jobs.json for the last ids).\n"
+    << "# Written by `ttlab slurm`; submit with sbatch (see DIR/slurm/jobs.json for the last "
+       "ids).\n"
     << "#SBATCH --job-name=" << name << "\n"
     << "#SBATCH --chdir=" << fs::current_path().string() << "\n"
     << "#SBATCH --output=" << log << "\n"
@@ -78,14 +78,16 @@ std::string sbatchHeader(const SlurmArgs& a, const std::string& name, const std:
   if (!a.time.empty()) s << "#SBATCH --time=" << a.time << "\n";
   if (!a.mem.empty()) s << "#SBATCH --mem=" << a.mem << "\n";
   for (const std::string& extra : a.sbatch_args) s << "#SBATCH " << extra << "\n";
-  s << "set -euo pipefail\n";
   return s.str();
 }
 
 std::string shardScript(const SlurmArgs& a, const std::string& ttlab, const std::string& logs) {
   std::ostringstream s;
   s << sbatchHeader(a, "ttlab-shard", logs + "/shard-%a.out", a.cpus_per_task)
-    << "#SBATCH --array=0-" << a.shards - 1 << "\n"
+    << "#SBATCH --array=0-" << a.shards - 1
+    << "\n"
+    // sbatch reads #SBATCH lines only up to the first command.
+    << "set -euo pipefail\n"
     << "shard=\"${SLURM_ARRAY_TASK_ID}/" << a.shards << "\"\n";
   if (a.record) {
     s << "exec " << quote(ttlab) << " record " << quote(a.config) << " --out " << quote(a.out)
@@ -101,8 +103,8 @@ std::string shardScript(const SlurmArgs& a, const std::string& ttlab, const std:
 }
 
 std::string mergeScript(const SlurmArgs& a, const std::string& ttlab, const std::string& logs) {
-  return sbatchHeader(a, "ttlab-merge", logs + "/merge.out", 1) + "exec " + quote(ttlab) +
-         " merge " + quote(a.out) + " --quiet\n";
+  return sbatchHeader(a, "ttlab-merge", logs + "/merge.out", 1) + "set -euo pipefail\nexec " +
+         quote(ttlab) + " merge " + quote(a.out) + " --quiet\n";
 }
 
 // stdout of `command`, or std::runtime_error with its output if it fails.
@@ -180,8 +182,8 @@ int submitAll(const SlurmArgs& a, const std::string& dir, const std::vector<int>
   } else {
     merge_job = submit("", dir + "/merge.sbatch");
   }
-  nlohmann::json jobs = {{"array_job", array_job}, {"merge_job", merge_job},
-                         {"shards", shards}, {"of", a.shards}};
+  nlohmann::json jobs = {
+      {"array_job", array_job}, {"merge_job", merge_job}, {"shards", shards}, {"of", a.shards}};
   writeFileAtomically(dir + "/jobs.json", jobs.dump(2) + "\n");
   const std::string ids = array_job.empty() ? merge_job : array_job + "," + merge_job;
   if (!array_job.empty()) {
@@ -231,8 +233,7 @@ TTLAB_REGISTER_SUBCOMMAND(
       auto a = std::make_shared<SlurmArgs>();
       app.add_option("config", a->config, "Experiment config (or record config with --record)")
           ->required();
-      app.add_option("--out", a->out, "Output folder on a filesystem the nodes share")
-          ->required();
+      app.add_option("--out", a->out, "Output folder on a filesystem the nodes share")->required();
       app.add_option("--shards", a->shards, "Number of shards (array tasks)")
           ->required()
           ->check(CLI::Range(1, 100000));

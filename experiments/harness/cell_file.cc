@@ -20,9 +20,7 @@ nlohmann::json number(double v) {
   return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
 }
 
-double numberFrom(const nlohmann::json& v) {
-  return v.is_null() ? std::nan("") : v.get<double>();
-}
+double numberFrom(const nlohmann::json& v) { return v.is_null() ? std::nan("") : v.get<double>(); }
 
 }  // namespace
 

@@ -13,8 +13,8 @@
 #include <limits>
 #include <mutex>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <set>
+#include <sstream>
 #include <thread>
 
 #include "core/random.h"
@@ -139,8 +139,8 @@ void readTopLevel(const Params& top, ResolvedConfig* config) {
   config->experiment = top.string("experiment");
   config->runner = registry.find(config->experiment);
   if (config->runner == nullptr) {
-    top.fail("experiment", "unknown experiment \"" + config->experiment +
-                               "\" (expected one of " + known + ")");
+    top.fail("experiment",
+             "unknown experiment \"" + config->experiment + "\" (expected one of " + known + ")");
   }
   config->description = top.string("description", config->runner->description);
   config->seed = static_cast<std::uint64_t>(top.integer("seed", 1, 0));
@@ -260,7 +260,7 @@ struct PieceState {
 };
 
 struct RunState {
-  std::string work_dir;  // DIR, or DIR/shards/I-of-N
+  std::string work_dir;                           // DIR, or DIR/shards/I-of-N
   std::vector<std::unique_ptr<CellState>> cells;  // null for the cells of other shards
   std::vector<std::unique_ptr<PieceState>> pieces;
   int resumed = 0;
@@ -535,8 +535,8 @@ GatheredCells gatherPieces(const ResolvedConfig& config, const std::string& out_
     for (const WorkPiece& piece : shardPieces(static_cast<int>(cells), config.trials, shard)) {
       const std::string path = cellFilePath(dir, piece, config.trials);
       const std::size_t c = static_cast<std::size_t>(piece.cell);
-      const std::optional<CellFile> file = loadCellFile(
-          path, pieceFingerprint(config, piece), piece, g.experiments[c]->metrics().size());
+      const std::optional<CellFile> file = loadCellFile(path, pieceFingerprint(config, piece),
+                                                        piece, g.experiments[c]->metrics().size());
       if (!file) {
         problems += "\n  shard " + shardLabel(shard) + ": " + path +
                     (std::filesystem::exists(path) ? " is damaged or from another config"
@@ -548,8 +548,7 @@ GatheredCells gatherPieces(const ResolvedConfig& config, const std::string& out_
                     std::to_string(c) + " gave other values than on another shard";
       }
       g.prepared[c] = file->prepared;
-      std::copy(file->trials.begin(), file->trials.end(),
-                g.trials[c].begin() + piece.first_trial);
+      std::copy(file->trials.begin(), file->trials.end(), g.trials[c].begin() + piece.first_trial);
     }
   }
   if (!problems.empty()) throw std::runtime_error("cannot merge " + out_dir + ":" + problems);

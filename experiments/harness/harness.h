@@ -42,14 +42,14 @@ namespace ttlab::experiments {
 inline constexpr std::uint64_t kPrepareStream = 0xFFFFFFFFull;
 
 struct RunOptions {
-  std::string config_path;   // file to read, or the source name of config_text
+  std::string config_path;                 // file to read, or the source name of config_text
   std::optional<std::string> config_text;  // if set, parsed instead of reading config_path
-  std::string out_dir;       // required for runs; ignored by validation
-  std::vector<std::string> overrides;  // "key.path=value" (value parsed as YAML)
+  std::string out_dir;                     // required for runs; ignored by validation
+  std::vector<std::string> overrides;      // "key.path=value" (value parsed as YAML)
   int jobs = 1;
-  std::optional<std::uint64_t> seed;   // overrides the config's seed
+  std::optional<std::uint64_t> seed;  // overrides the config's seed
   bool resume = false;
-  bool progress = true;                // progress on stderr
+  bool progress = true;                 // progress on stderr
   std::atomic<bool>* cancel = nullptr;  // set to stop after the cells in flight
   std::optional<ShardSpec> shard;       // run only this shard's share (shard.h)
 };
@@ -57,7 +57,7 @@ struct RunOptions {
 struct SweepCell {
   int index = 0;
   std::vector<std::pair<std::string, ConfigValue>> sweep_values;  // key -> value, sweep order
-  ConfigValue params;  // resolved params of this cell
+  ConfigValue params;                                             // resolved params of this cell
 };
 
 struct ResolvedConfig {

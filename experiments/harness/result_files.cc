@@ -110,8 +110,8 @@ std::vector<std::vector<std::string>> resultTable(const Tables& t) {
   return table;
 }
 
-void writeSummaryAndConfig(const ResolvedConfig& config, const Tables& t,
-                           const std::string& commit, const std::string& out) {
+void writeSummaryAndConfig(const ResolvedConfig& config, const Tables& t, const std::string& commit,
+                           const std::string& out) {
   nlohmann::json summary_json;
   summary_json["experiment"] = config.experiment;
   summary_json["description"] = config.description;
@@ -137,8 +137,8 @@ void writeSummaryAndConfig(const ResolvedConfig& config, const Tables& t,
 
 std::string gitCommit() {
   std::string out;
-  const std::string cmd = std::string("git -C '") + TTLAB_SOURCE_DIR +
-                          "' rev-parse HEAD 2>/dev/null";
+  const std::string cmd =
+      std::string("git -C '") + TTLAB_SOURCE_DIR + "' rev-parse HEAD 2>/dev/null";
   if (FILE* pipe = ::popen(cmd.c_str(), "r")) {
     char buffer[128];
     while (std::fgets(buffer, sizeof(buffer), pipe) != nullptr) out += buffer;

@@ -261,8 +261,8 @@ nlohmann::json mergedMetadata(const std::string& dir, int shards, std::string* p
       b.erase(count);
     }
     if (a != b) {
-      *problems += "\n  shard " + shardLabel({s, shards}) + ": " + path +
-                   " describes another recording";
+      *problems +=
+          "\n  shard " + shardLabel({s, shards}) + ": " + path + " describes another recording";
     }
   }
   return merged;
@@ -293,7 +293,8 @@ void removeStaleTemporaries(const std::string& dir) {
     if (tmp == std::string::npos || !entry.is_regular_file()) continue;
     // A writer that is still alive on this host owns its temporary.
     const std::string pid = name.substr(tmp + 5);
-    if (!pid.empty() && pid.find_first_not_of("0123456789") == std::string::npos && pid.size() < 10) {
+    if (!pid.empty() && pid.find_first_not_of("0123456789") == std::string::npos &&
+        pid.size() < 10) {
       const int p = std::stoi(pid);
       if (p != ::getpid() && (::kill(p, 0) == 0 || errno == EPERM)) continue;
     }

@@ -19,11 +19,10 @@
 #pragma once
 
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 namespace ttlab::experiments {
 
@@ -53,9 +52,9 @@ std::pair<std::int64_t, std::int64_t> shardSlice(std::int64_t items, const Shard
 
 // What a shard was started with; all shards of one run have the same plan but for `shard`.
 struct ShardPlan {
-  std::string kind;          // "run" or "record"
-  std::string config_path;   // as given on the command line
-  std::string config_text;   // the config's text when the shard started
+  std::string kind;         // "run" or "record"
+  std::string config_path;  // as given on the command line
+  std::string config_text;  // the config's text when the shard started
   std::vector<std::string> overrides;
   std::optional<std::uint64_t> seed;
   ShardSpec shard;

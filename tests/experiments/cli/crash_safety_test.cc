@@ -29,12 +29,13 @@ using testing::slurp;
 using testing::TempDir;
 
 const std::string kConfigs = std::string(TTLAB_TEST_SOURCE_DIR) + "/configs/";
-// Geometric table 3.1, 8 cells; table 2.3 (ProMP training in each cell's prepare()) at 4 cells of
-// a few trials.
+// Geometric table 3.1 at 8 cells; table 2.3 (demonstrations and ProMP training in each cell's
+// prepare(), whose values the report shows) at 2 cells of 3 trials.
 const std::string kTable31 = "run " + kConfigs +
                              "table_3_1.yaml --set trials=400 --set 'sweep.cameras=[4, 8]' "
                              "--set 'sweep.outlier_prob=[0.1, 0.5]'";
-const std::string kTable23 = "run " + kConfigs + "table_2_3.yaml --set trials=3";
+const std::string kTable23 =
+    "run " + kConfigs + "table_2_3.yaml --set trials=3 --set 'sweep.hit_prior=[gaussian]'";
 
 // Starts `ttlab ARGS` (quiet) and returns its pid; the shell execs, so the pid is ttlab's.
 pid_t start(const std::string& args) {
@@ -127,11 +128,10 @@ testing::CommandResult inMountNamespace(const std::string& script) {
 // another seed; prints the second run's exit code and whether the first run's files changed.
 std::string outOfSpaceScript(const std::string& mount, const std::string& breaking) {
   const std::string run = std::string(TTLAB_BIN) + " " + kTable31 + " --out " + mount + "/out -q";
-  return "mount -t tmpfs -o size=8m tmpfs " + mount + "\n" + run + "\n" +
-         "sums() { cat " + mount + "/out/results.csv " + mount + "/out/trials.csv " + mount +
-         "/out/summary.json " + mount + "/out/cells/* | sha256sum; }\n" +
-         "before=$(sums)\n" + breaking + "\n" + "set +e\n" + run + " --seed 99\n" +
-         "echo \"exit=$?\"\n" + "[ \"$before\" = \"$(sums)\" ] && echo intact\n";
+  return "mount -t tmpfs -o size=8m tmpfs " + mount + "\n" + run + "\n" + "sums() { cat " + mount +
+         "/out/results.csv " + mount + "/out/trials.csv " + mount + "/out/summary.json " + mount +
+         "/out/cells/* | sha256sum; }\n" + "before=$(sums)\n" + breaking + "\n" + "set +e\n" + run +
+         " --seed 99\n" + "echo \"exit=$?\"\n" + "[ \"$before\" = \"$(sums)\" ] && echo intact\n";
 }
 
 TEST(CrashSafety, AFullDiskIsAnErrorNamingTheFolderAndKeepsTheEarlierFiles) {
@@ -139,9 +139,9 @@ TEST(CrashSafety, AFullDiskIsAnErrorNamingTheFolderAndKeepsTheEarlierFiles) {
   const auto r = inMountNamespace(outOfSpaceScript(
       dir.str(), "dd if=/dev/zero of=" + (dir / "filler") + " bs=4k 2>/dev/null || true"));
   if (r.code == -2) GTEST_SKIP() << "needs root and unshare -m";
-  EXPECT_NE(r.output.find("ttlab: error: cannot write to " + (dir / "out") +
-                          ": No space left on device"),
-            std::string::npos)
+  EXPECT_NE(
+      r.output.find("ttlab: error: cannot write to " + (dir / "out") + ": No space left on device"),
+      std::string::npos)
       << r.output;
   EXPECT_NE(r.output.find("exit=1"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("intact"), std::string::npos) << r.output;
@@ -151,9 +151,9 @@ TEST(CrashSafety, AReadOnlyOutIsAnErrorNamingTheFolderAndKeepsTheEarlierFiles) {
   TempDir dir;
   const auto r = inMountNamespace(outOfSpaceScript(dir.str(), "mount -o remount,ro " + dir.str()));
   if (r.code == -2) GTEST_SKIP() << "needs root and unshare -m";
-  EXPECT_NE(r.output.find("ttlab: error: cannot write to " + (dir / "out") +
-                          ": Read-only file system"),
-            std::string::npos)
+  EXPECT_NE(
+      r.output.find("ttlab: error: cannot write to " + (dir / "out") + ": Read-only file system"),
+      std::string::npos)
       << r.output;
   EXPECT_NE(r.output.find("exit=1"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("intact"), std::string::npos) << r.output;

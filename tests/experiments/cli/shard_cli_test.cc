@@ -25,8 +25,8 @@ TEST(ShardCli, ShardsWriteOnlyTheirFolderAndMergeToTheSingleRunFiles) {
   TempDir dir;
   ASSERT_EQ(runTtlab("run " + kTable31 + kSmall + "--out " + (dir / "one") + " -q").code, 0);
   for (int i : {2, 0, 1}) {
-    const auto r = runTtlab("run " + kTable31 + kSmall + "--out " + (dir / "three") +
-                            " --shard " + std::to_string(i) + "/3 -q");
+    const auto r = runTtlab("run " + kTable31 + kSmall + "--out " + (dir / "three") + " --shard " +
+                            std::to_string(i) + "/3 -q");
     ASSERT_EQ(r.code, 0) << r.output;
   }
   int entries = 0;
@@ -75,22 +75,23 @@ TEST(ShardCli, ARecordingInShardsMergesToTheRowsOfOneRecording) {
   const auto merged = runTtlab("merge " + (dir / "four"));
   ASSERT_EQ(merged.code, 0) << merged.output;
   for (const char* f : {"trajectories.csv", "launches.csv", "metadata.json"}) {
-    EXPECT_EQ(slurp(dir / ("one/" + std::string(f))), slurp(dir / ("four/" + std::string(f))))
-        << f;
+    EXPECT_EQ(slurp(dir / ("one/" + std::string(f))), slurp(dir / ("four/" + std::string(f)))) << f;
   }
   EXPECT_GT(slurp(dir / "one/trajectories.csv").size(), 1000u);
 }
 
 TEST(SlurmCli, DryRunPrintsTheArrayAndMergeScripts) {
   TempDir dir;
-  const auto r = runTtlab("slurm " + kTable31 + kSmall + "--out " + (dir / "run") +
-                          " --shards 4 --partition short --time 00:20:00 --cpus-per-task 2"
-                          " --mem 2G --sbatch-arg=--qos=low --ttlab /opt/ttlab/bin/ttlab --dry-run");
+  const auto r =
+      runTtlab("slurm " + kTable31 + kSmall + "--out " + (dir / "run") +
+               " --shards 4 --partition short --time 00:20:00 --cpus-per-task 2"
+               " --mem 2G --sbatch-arg=--qos=low --ttlab /opt/ttlab/bin/ttlab --dry-run");
   ASSERT_EQ(r.code, 0) << r.output;
   for (const std::string& line :
-       {std::string("#SBATCH --array=0-3"), std::string("#SBATCH --partition=short"),
-        std::string("#SBATCH --time=00:20:00"), std::string("#SBATCH --cpus-per-task=2"),
-        std::string("#SBATCH --mem=2G"), std::string("#SBATCH --qos=low"),
+       {std::string("#SBATCH --array=0-3\nset -euo pipefail"),
+        std::string("#SBATCH --partition=short"), std::string("#SBATCH --time=00:20:00"),
+        std::string("#SBATCH --cpus-per-task=2"), std::string("#SBATCH --mem=2G"),
+        std::string("#SBATCH --qos=low"),
         "exec '/opt/ttlab/bin/ttlab' run '" + kTable31 + "' --out '" + (dir / "run") +
             "' --shard \"$shard\" --jobs \"${SLURM_CPUS_PER_TASK:-1}\" --resume --quiet",
         "exec '/opt/ttlab/bin/ttlab' merge '" + (dir / "run") + "' --quiet"}) {

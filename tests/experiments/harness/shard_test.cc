@@ -2,6 +2,8 @@
 // trial once and balances, merged shards are byte-identical to a single run for any shard count and
 // arrival order, missing and damaged shards are named, merging twice is harmless, a shard rerun
 // reuses its finished pieces, and prepare()'s values survive --resume and merges.
+#include "experiments/harness/shard.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -12,7 +14,6 @@
 #include "experiments/harness/atomic_file.h"
 #include "experiments/harness/experiment.h"
 #include "experiments/harness/harness.h"
-#include "experiments/harness/shard.h"
 #include "tests/experiments/test_util.h"
 
 namespace ttlab::experiments {
@@ -91,9 +92,14 @@ void runShard(const std::string& out, int index, int count, bool resume = false)
   runExperimentConfig(o);
 }
 
-const std::vector<std::string> kCompared = {"results.csv", "trials.csv", "summary.json",
-                                            "config.yaml", "REPORT.md", "cells/cell_00000.json",
-                                            "cells/cell_00001.json", "cells/cell_00002.json"};
+const std::vector<std::string> kCompared = {"results.csv",
+                                            "trials.csv",
+                                            "summary.json",
+                                            "config.yaml",
+                                            "REPORT.md",
+                                            "cells/cell_00000.json",
+                                            "cells/cell_00001.json",
+                                            "cells/cell_00002.json"};
 
 TEST(ShardTest, PiecesCoverEveryTrialOnceAndSlicesDifferByAtMostOne) {
   for (int cells : {1, 3, 7}) {

@@ -22,7 +22,8 @@ using testing::runTtlab;
 using testing::slurp;
 using testing::TempDir;
 
-const std::string kScript = std::string(TTLAB_TEST_SOURCE_DIR) + "/tests/experiments/slurm/cluster.sh";
+const std::string kScript =
+    std::string(TTLAB_TEST_SOURCE_DIR) + "/tests/experiments/slurm/cluster.sh";
 const std::string kConfig = std::string(TTLAB_TEST_SOURCE_DIR) + "/configs/table_3_1.yaml";
 const std::vector<std::string> kCompared = {"results.csv", "trials.csv", "summary.json",
                                             "config.yaml", "REPORT.md"};
@@ -41,8 +42,8 @@ class SlurmTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     if (::geteuid() != 0 || shell("command -v slurmctld slurmd munged sbatch").code != 0) return;
-    state_ = new std::string(fs::temp_directory_path() /
-                             ("ttlab_slurm_" + std::to_string(::getpid())));
+    state_ =
+        new std::string(fs::temp_directory_path() / ("ttlab_slurm_" + std::to_string(::getpid())));
     const auto r = shell(kScript + " start " + *state_ + " " + std::to_string(::getpid()));
     if (r.code != 0) {
       ADD_FAILURE() << "cluster.sh start failed:\n" << r.output;
@@ -96,7 +97,8 @@ TEST_F(SlurmTest, FourShardsThroughSbatchMergeToTheFilesOfALocalRun) {
   const std::string small = " --set trials=300 --set 'sweep.cameras=[4, 8]' ";
   ASSERT_EQ(runTtlab("run " + kConfig + small + "--out " + (dir / "local") + " -q").code, 0);
   const auto t0 = std::chrono::steady_clock::now();
-  const auto r = runTtlab("slurm " + kConfig + small + "--out " + (dir / "cluster") + " --shards 4");
+  const auto r =
+      runTtlab("slurm " + kConfig + small + "--out " + (dir / "cluster") + " --shards 4");
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("squeue -j "), std::string::npos) << r.output;
   const std::string merge = jobs(dir / "cluster")["merge_job"];
