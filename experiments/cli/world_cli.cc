@@ -174,26 +174,47 @@ struct FrameRecord {
 
 std::string flag(bool b) { return b ? "1" : "0"; }
 
+// Where a recording writes and which trajectory ids [first, end) it records.
+struct RecordShard {
+  std::string out_dir;
+  int first = 0;
+  int end = 0;
+  std::optional<ShardClock> clock;
+};
+
+RecordShard beginRecordShard(const std::string& config_path, const std::string& dataset_dir,
+                             int trajectories, const std::optional<ShardSpec>& shard) {
+  if (!shard) return {dataset_dir, 0, trajectories, std::nullopt};
+  RecordShard part;
+  part.clock = ShardClock::start();
+  part.out_dir = dataset_dir + "/shards/" + shardFolderName(*shard);
+  const auto slice = shardSlice(trajectories, *shard);
+  part.first = static_cast<int>(slice.first);
+  part.end = static_cast<int>(slice.second);
+  fs::create_directories(part.out_dir);
+  removeStaleTemporaries(part.out_dir);
+  // The done marker goes first: a shard being rerun is not finished.
+  fs::remove(part.out_dir + "/provenance.json");
+  const ShardPlan plan{"record", config_path, readFile(config_path), {}, std::nullopt, *shard};
+  writeFileAtomically(part.out_dir + "/plan.json", planToJson(plan).dump(2) + "\n");
+  return part;
+}
+
+void finishRecordShard(RecordShard& part, const ShardSpec& shard) {
+  part.clock->stop();
+  json provenance = part.clock->toJson();
+  provenance["shard"] = shardLabel(shard);
+  writeFileAtomically(part.out_dir + "/provenance.json", provenance.dump(2) + "\n");
+}
+
 // With `shard`, only that shard's consecutive trajectory ids, into DATASET/shards/I-of-N/ (with its
 // plan.json and provenance.json); `ttlab merge DATASET` concatenates them.
 int runRecord(const std::string& config_path, const std::string& dataset_dir,
               const std::optional<ShardSpec>& shard) {
   const RecordJob job = readJob(config_path);
-  std::optional<ShardClock> clock;
-  std::string out_dir = dataset_dir;
-  int first = 0, end = job.trajectories;
-  if (shard) {
-    clock = ShardClock::start();
-    out_dir = dataset_dir + "/shards/" + shardFolderName(*shard);
-    const auto slice = shardSlice(job.trajectories, *shard);
-    first = static_cast<int>(slice.first);
-    end = static_cast<int>(slice.second);
-    fs::create_directories(out_dir);
-    removeStaleTemporaries(out_dir);
-    fs::remove(out_dir + "/provenance.json");
-    const ShardPlan plan{"record", config_path, readFile(config_path), {}, std::nullopt, *shard};
-    writeFileAtomically(out_dir + "/plan.json", planToJson(plan).dump(2) + "\n");
-  }
+  RecordShard part = beginRecordShard(config_path, dataset_dir, job.trajectories, shard);
+  const std::string& out_dir = part.out_dir;
+  const int first = part.first, end = part.end;
   sim::Episode episode(job.episode);
   const bool vision_on = job.vision.enabled;
   std::unique_ptr<vision::ConsensusModel> consensus;
@@ -327,12 +348,7 @@ int runRecord(const std::string& config_path, const std::string& dataset_dir,
   writeFileAtomically((fs::path(out_dir) / "trajectories.csv").string(), frames_csv.str());
   writeFileAtomically((fs::path(out_dir) / "launches.csv").string(), launches_csv.str());
   writeFileAtomically((fs::path(out_dir) / "metadata.json").string(), meta.dump(2) + "\n");
-  if (clock) {
-    clock->stop();
-    json provenance = clock->toJson();
-    provenance["shard"] = shardLabel(*shard);
-    writeFileAtomically(out_dir + "/provenance.json", provenance.dump(2) + "\n");
-  }
+  if (shard) finishRecordShard(part, *shard);
   std::printf("ttlab record: %d trajectories, %ld frames -> %s\n", end - first, total_frames,
               out_dir.c_str());
   return 0;
