@@ -1,0 +1,31 @@
+# The rows of the top README's headline table (`ttlab docs` fills it). Each row names a thesis
+# artefact, the result folder under experiments/results/ and the config whose `reference:` holds
+# the thesis's value, the sweep cell (`row`) and the column shown. A row whose folder is not
+# recorded yet shows the thesis's value and "not recorded yet".
+rows:
+  - {artefact: "Table 2.1: joint-space conditioning, KD = 350 (ms)", result: table_2_1,
+     config: configs/table_2_1.yaml, row: {kd: 350}, column: joint_space_ms}
+  - {artefact: "Table 2.1: task-space conditioning, KD = 350 (ms)", result: table_2_1,
+     config: configs/table_2_1.yaml, row: {kd: 350}, column: task_space_ms}
+  - {artefact: "Section 2.2.3: ball ProMP prediction error at 1.2 s, Algorithm 1 (cm)",
+     result: fig_2_5, config: configs/fig_2_5.yaml, row: {method: map, iteration: 20},
+     column: prediction_error_cm}
+  - {artefact: "Table 2.3: hit rate, re-planning + Gaussian prior", result: table_2_3,
+     config: configs/table_2_3.yaml, row: {replanning: true, hit_prior: gaussian}, column: hit_rate}
+  - {artefact: "Table 2.3: success rate, re-planning + Gaussian prior", result: table_2_3,
+     config: configs/table_2_3.yaml, row: {replanning: true, hit_prior: gaussian},
+     column: success_rate}
+  - {artefact: "Table 3.1: 3D error, Algorithm 7, 4 cameras, 10% outliers (cm)", result: table_3_1,
+     config: configs/table_3_1.yaml, row: {method: alg7, cameras: 4, outlier_prob: 0.1},
+     column: error_cm}
+  - {artefact: "Table 3.1: failure rate, Algorithm 7, 4 cameras, 50% outliers", result: table_3_1,
+     config: configs/table_3_1.yaml, row: {method: alg7, cameras: 4, outlier_prob: 0.5},
+     column: failure_rate}
+  - {artefact: "Table 3.2: consensus time, Algorithm 7, 30 cameras (ms)", result: table_3_2,
+     config: configs/table_3_2.yaml, row: {method: alg7, cameras: 30}, column: run_time_ms}
+  - {artefact: "Section 4.4.4: hit rate with the ball ProMP (trained gun)", result: ball_models,
+     config: configs/ball_models.yaml, row: {forecaster: promp, gun.speed_mps: 6.0},
+     column: hit_rate}
+  - {artefact: "Section 4.4.4: hit rate with the TVAE (trained gun)", result: ball_models,
+     config: configs/ball_models.yaml, row: {forecaster: tvae, gun.speed_mps: 6.0},
+     column: hit_rate}
