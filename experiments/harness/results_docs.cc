@@ -293,9 +293,9 @@ std::string renderResult(const std::string& root, const std::string& doc_file, c
     cells.push_back(std::move(line));
   }
   std::string md;
-  if (!table.description.empty()) md += "**" + table.description + "**";
-  if (!table.reference.empty()) md += " Thesis values: " + table.reference + ".";
-  md += " Ours: mean or rate with its 95% interval.\n\n" + markdownTable(header, cells) + "\n";
+  if (!table.description.empty()) md += "**" + table.description + ".** ";
+  if (!table.reference.empty()) md += "Reference values: " + table.reference + ". ";
+  md += "Ours: mean or rate [95% interval].\n\n" + markdownTable(header, cells) + "\n";
   const fs::path provenance = fs::path(root) / dir / "provenance.json";
   if (fs::exists(provenance)) md += provenanceLine(readProvenance(provenance.string())) + " ";
   md += "Full result: [" + dir + "/](" + relativeLink(doc_file, dir + "/REPORT.md") + ").\n";

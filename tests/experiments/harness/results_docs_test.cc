@@ -216,7 +216,7 @@ TEST(ResultsDocsTest, MalformedBlocksAreErrorsNamingFileLineAndKey) {
             "README.md:1:1: results: expected a result name (letters, digits, _ . / -), got \"../x\"");
   EXPECT_EQ(message("<!-- results:cov columns=covered,nope -->\n<!-- /results -->\n"),
             "README.md:1:1: columns: no column \"nope\" (columns: distribution, samples, trials, "
-            "covered, thesis covered)");
+            "covered, thesis covered, interval_width, abs_error)");
 }
 
 // Google Benchmark JSON with five repetitions of BM_A (and its aggregates, which must not count
