@@ -30,8 +30,8 @@ commit="$(git -C "$root" rev-parse HEAD 2>/dev/null || echo unknown)"
 if [[ "$commit" != unknown && -n "$(git -C "$root" status --porcelain --untracked-files=no)" ]]; then
   commit="$commit+dirty"
 fi
-# Context values are comma-separated key=value pairs, so commas are dropped from them.
-cpu="$(grep -m1 '^model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ *//; s/,//g')"
+cpu="$(grep -m1 '^model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ *//')"
+json_string() { printf '"%s"' "$(printf '%s' "$1" | sed 's/\\/\\\\/g; s/"/\\"/g')"; }
 
 mkdir -p "$out"
 for area in "${areas[@]}"; do
@@ -40,8 +40,12 @@ for area in "${areas[@]}"; do
   command="build/bin/$area ${flags[*]}"
   echo "== $command" >&2
   nice "$bin/$area" "${flags[@]}" \
-    --benchmark_out="$out/$area.json.tmp" --benchmark_out_format=json \
-    --benchmark_context="command=${command//,/ },git_commit=$commit,cpu_model=$cpu"
+    --benchmark_out="$out/$area.json.tmp" --benchmark_out_format=json
+  # The command, commit and CPU model join Google Benchmark's own context block (its
+  # --benchmark_context flag cannot carry values with '=' or ',').
+  context="    \"command\": $(json_string "$command"),\n    \"git_commit\": $(json_string "$commit"),"
+  context="$context\n    \"cpu_model\": $(json_string "$cpu"),"
+  sed -i "0,/^  \"context\": {\$/s//  \"context\": {\n${context//\//\\/}/" "$out/$area.json.tmp"
   mv "$out/$area.json.tmp" "$out/$area.json"
 done
 echo "record.sh: wrote ${areas[*]} into $out; run \`build/bin/ttlab docs\` to update the READMEs" >&2
