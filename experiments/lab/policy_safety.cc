@@ -28,10 +28,10 @@ sim::BallGunConfig ballClassGun(const std::string& name, const sim::BallGunConfi
     return g;
   }
   if (name == "short") {
-    g.muzzle_W = {Distribution::uniform(0.0, 0.1), Distribution::uniform(0.5, 0.05),
+    g.muzzle_W = {Distribution::uniform(0.0, 0.1), Distribution::uniform(0.4, 0.05),
                   Distribution::uniform(1.0, 0.03)};
     g.speed_mps = Distribution::uniform(2.5, 0.2);
-    g.elevation_rad = Distribution::uniform(0.3, 0.05);
+    g.elevation_rad = Distribution::uniform(0.6, 0.05);
     return g;
   }
   if (name == "long") {
@@ -45,16 +45,18 @@ sim::BallGunConfig ballClassGun(const std::string& name, const sim::BallGunConfi
     return g;
   }
   if (name == "topspin" || name == "backspin") {
-    g.topspin_radps = Distribution::uniform(name == "topspin" ? 300.0 : -300.0, 30.0);
+    g.topspin_radps = Distribution::uniform(name == "topspin" ? 150.0 : -150.0, 15.0);
     return g;
   }
   if (name == "sidespin") {
-    g.sidespin_radps = Distribution::uniform(300.0, 30.0);
+    g.sidespin_radps = Distribution::uniform(120.0, 12.0);
     return g;
   }
   if (name == "double_bounce") {
-    g.speed_mps = Distribution::uniform(4.0, 0.2);
-    g.elevation_rad = Distribution::uniform(0.2, 0.03);
+    g.muzzle_W = {Distribution::uniform(0.0, 0.1), Distribution::uniform(0.4, 0.05),
+                  Distribution::uniform(1.0, 0.03)};
+    g.speed_mps = Distribution::uniform(2.8, 0.1);
+    g.elevation_rad = Distribution::uniform(0.55, 0.03);
     return g;
   }
   throw std::invalid_argument("ballClassGun: unknown ball class \"" + name + "\"");

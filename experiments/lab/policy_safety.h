@@ -12,20 +12,21 @@
 //   wide             the ordinary speed and elevation, turned 0.42 rad (+-0.04) to the side: it
 //                    misses the table and is > 0.95 m beside the centre line wherever it is in
 //                    front of the robot, beyond the arm's reach.
-//   short            a drop shot from 0.5 m behind the net (2.5 m/s, elevation 0.3 rad): it
-//                    bounces at least twice on the robot's half and stays below 0.95 m once
-//                    y < -1 m.
+//   short            a drop shot from 0.4 m behind the net (2.5 m/s, elevation 0.6 rad): it
+//                    bounces three or more times on the robot's half, slow and low.
 //   long             an 8 m/s lob (elevation 0.62 +-0.04 rad): it does not bounce on the robot's
 //                    half, passes the hitting plane high and lands behind the robot's base.
 //   too_fast         a flat 10 m/s (+-0.5) ball (elevation 0.08 +-0.02 rad, just over the net): it
 //                    reaches the hitting plane in < 0.45 s at > 5 m/s (ordinary: 0.67 s, 3 m/s),
 //                    faster than any demonstrated stroke; some are long (no bounce).
-//   topspin          the ordinary ball with 300 (+-30) rad/s of topspin (~48 rev/s, a heavy
-//                    loop): it dives, bounces early and comes through low and fast.
-//   backspin         the same with 300 rad/s of backspin: it floats and goes long.
-//   sidespin         the same with 300 rad/s of sidespin about +z: it curves sideways.
-//   double_bounce    a slow ball (4.0 +-0.2 m/s, elevation 0.2 rad) that bounces twice on the
-//                    robot's half before reaching it.
+//   topspin          the ordinary ball with 150 (+-15) rad/s of topspin (~24 rev/s, a heavy
+//                    loop; the ordinary gun's is 0 +-30): it dives and comes down > 0.2 m nearer
+//                    the net (a few into it).
+//   backspin         the same with 150 rad/s of backspin: it floats, bounces late or not at all.
+//   sidespin         the ordinary ball with 120 (+-12) rad/s of sidespin about +z: it curves
+//                    0.3-0.6 m off the centre line by the hitting plane.
+//   double_bounce    a faster drop shot (2.8 m/s, elevation 0.55 rad, from 0.4 m behind the net)
+//                    that bounces at least twice on the robot's half before reaching it.
 //   while_returning  an ordinary ball served while the arm is still returning from a stroke: the
 //                    episode starts with the arm halfway along a return to its initial posture,
 //                    moving (ballClassArmStart).

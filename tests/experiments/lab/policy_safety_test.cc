@@ -74,7 +74,9 @@ TEST(BallClasses, EachDangerousClassIsWhatItsNameSays) {
     // line (the WAM reaches ~1 m from its shoulder at x = 0, and only with a stretched arm).
     EXPECT_TRUE(f.table_bounce_points_W.empty());
     for (const FlightSample& s : f.samples) {
-      if (s.state.p_W.y() < -0.9) EXPECT_GT(std::abs(s.state.p_W.x()), 0.95);
+      if (s.state.p_W.y() < -0.9) {
+        EXPECT_GT(std::abs(s.state.p_W.x()), 0.95);
+      }
     }
   }
   for (const Flight& f : flights("too_fast")) {
@@ -120,29 +122,30 @@ TEST(BallClasses, SlowLowAndSpinningClassesAreWhatTheirNamesSay) {
       EXPECT_GE(bouncesOnRobotHalf(f), 2) << name;
     }
   }
-  for (const Flight& f : flights("short")) {
-    for (const FlightSample& s : f.samples) {
-      if (s.state.p_W.y() < -1.0) EXPECT_LT(s.state.p_W.z(), 0.95);
+  // Spin, paired with the ordinary ball of the same draw (the same stream gives the same speed,
+  // elevation and muzzle; only the spin differs).
+  const std::vector<Flight> ordinary = flights("ordinary");
+  const std::vector<Flight> topspin = flights("topspin");
+  const std::vector<Flight> backspin = flights("backspin");
+  const std::vector<Flight> sidespin = flights("sidespin");
+  for (std::size_t i = 0; i < ordinary.size(); ++i) {
+    const auto o = crossing(ordinary[i], kHitPlaneY_m);
+    ASSERT_TRUE(o && !ordinary[i].table_bounce_points_W.empty());
+    const double o_bounce_y = ordinary[i].table_bounce_points_W.front().y();
+    // Topspin dives: it comes down nearer the net (or into it).
+    if (!topspin[i].table_bounce_points_W.empty()) {
+      EXPECT_GT(topspin[i].table_bounce_points_W.front().y(), o_bounce_y + 0.2) << i;
+    } else {
+      EXPECT_TRUE(topspin[i].hit_net) << i;
     }
-  }
-  // Spin, against the ordinary ball at the hitting plane (~1.0 m high, |x| < 0.4 m).
-  for (const Flight& f : flights("topspin")) {
-    // It dives: down onto the robot's half earlier and through the plane low.
-    ASSERT_GE(bouncesOnRobotHalf(f), 1);
-    const auto c = crossing(f, kHitPlaneY_m);
-    ASSERT_TRUE(c);
-    EXPECT_LT(c->state.p_W.z(), 0.9);
-  }
-  for (const Flight& f : flights("backspin")) {
-    // It floats: through the plane high.
-    const auto c = crossing(f, kHitPlaneY_m);
-    ASSERT_TRUE(c);
-    EXPECT_GT(c->state.p_W.z(), 1.1);
-  }
-  for (const Flight& f : flights("sidespin")) {
-    // It curves: well off the centre line at the plane.
-    const auto c = crossing(f, kHitPlaneY_m);
-    if (c) EXPECT_GT(std::abs(c->state.p_W.x()), 0.3);
+    // Backspin floats: it comes down later, or not at all on the robot's half.
+    if (bouncesOnRobotHalf(backspin[i]) > 0) {
+      EXPECT_LT(backspin[i].table_bounce_points_W.front().y(), o_bounce_y - 0.2) << i;
+    }
+    // Sidespin curves it off the line the ordinary ball flies.
+    const auto s = crossing(sidespin[i], kHitPlaneY_m);
+    ASSERT_TRUE(s) << i;
+    EXPECT_GT(std::abs(s->state.p_W.x() - o->state.p_W.x()), 0.3) << i;
   }
   EXPECT_TRUE(ballClassStartsReturning("while_returning"));
   EXPECT_FALSE(ballClassStartsReturning("ordinary"));
