@@ -6,9 +6,11 @@
 //   tvae          the TVAE (core/forecast/nn/tvae.h) trained on `flights` recorded gun flights, or loaded from
 //                 `ball_model.tvae_model`.
 // Recorded flights: gun launches in sim/'s Episode with the robot parked out of the ball's way,
-// the ball seen at every camera frame from the launch for `flight_s` through the runner's
-// geometric vision model (noise, missing frames, outliers; the same model the policy sees), and
-// only while the true ball is above `min_z_m` (below the table top the ball has left play; its
+// the ball seen at every camera frame from the launch for `flight_s` through a stand-in for the
+// vision (GeometricVisionModel below: the true centre + isotropic noise, missing frames and
+// outliers at the rates of the runner's truth_noise settings; not the cameras, consensus and
+// tracker that the policy sees in geometric or rendered mode), and only while the true ball is
+// above `min_z_m` (below the table top the ball has left play; its
 // floor bounces would otherwise take basis functions and inflate the ball ProMP's Sigma_y). The
 // gun is the cell's, with the means of `ball_model.train_gun` (speed_mps, elevation_rad,
 // azimuth_rad) when given, so a sweep can test the models on a gun setting they were not trained

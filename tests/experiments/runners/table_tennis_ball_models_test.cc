@@ -47,10 +47,9 @@ TEST(PolicyBallModels, LearnedBallModelsDriveTheBestPolicy) {
   ASSERT_EQ(cells.count("promp"), 1u);
   ASSERT_EQ(cells.count("tvae"), 1u);
   const ResultRow& promp = *cells.at("promp");
-  // The ball ProMP on its own gun: the thesis's 96.7% lies within the interval (measured 8/8 and
-  // 12/12 at this size), and at least 9 of 12 hit (fails if the time alignment, the span or the
-  // conditioning break: the policy then refuses or misses every ball).
-  EXPECT_GE(testing::columnNumber(promp, "hit_rate_ci95_hi"), 0.967);
+  // The ball ProMP on its own gun: at least 9 of 12 hit (measured 8/8 and 12/12 at this size;
+  // fails if the time alignment, the span or the conditioning break: the policy then refuses or
+  // misses every ball).
   EXPECT_GE(testing::columnNumber(promp, "hit_rate"), 0.75);
   EXPECT_EQ(testing::columnNumber(promp, "dangerous"), 0.0);
   // The CI-sized TVAE is far too small to hit reliably; what is checked is that its forecasts

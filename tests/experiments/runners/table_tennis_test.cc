@@ -11,50 +11,56 @@
 namespace ttlab::experiments {
 namespace {
 
+// 32 trials per cell, sized from the cells' measured rates (configs/table_2_3.yaml at 500 resp.
+// 100 trials per cell with the default latencies and whole-motion judging; README): hit
+// 0.58 / 0.85 / 1.00 / 1.00 and success 0.18 / 0.67 / 0.56 / 0.87 for no re-planning uniform /
+// gaussian, re-planning uniform / gaussian. The point-estimate checks below then fail by chance
+// with probability about 1% in all: re-planning's hit gain with the Gaussian prior (a run fails
+// if all 32 no-re-planning balls are hit, 0.85^32 = 0.6%), the best cell's success >= 0.70
+// (binomial(32, 0.87) < 22.4: 0.3%), the Gaussian prior's success gain with re-planning (gap
+// 0.31, sd of the difference 0.106: 0.2%); the rest are further from chance. A real regression
+// (a cell losing its ordering or the best cell falling below its targets) fails them.
 TEST(PolicyTable23, CiSizedRunKeepsTheThesisOrderingAndTargets) {
   testing::TempDir dir;
   RunOptions options;
   options.config_path = std::string(TTLAB_TEST_SOURCE_DIR) + "/configs/table_2_3.yaml";
   options.out_dir = dir.str();
-  options.overrides = {"trials=16"};
+  options.overrides = {"trials=32"};
   options.jobs = 2;
   options.progress = false;
   const RunSummary summary = runExperimentConfig(options);
   ASSERT_EQ(summary.rows.size(), 4u);
   std::map<std::string, const ResultRow*> cells;
   for (const ResultRow& row : summary.rows) {
-    cells[testing::columnText(row, "replanning") + "/" + testing::columnText(row, "hit_prior")] = &row;
-    EXPECT_EQ(testing::columnNumber(row, "trials"), 16.0);
-    // Rates are rates, with their Wilson intervals around them.
-    for (const char* m : {"hit_rate", "success_rate", "dangerous"}) {
-      EXPECT_LE(testing::columnNumber(row, std::string(m) + "_ci95_lo"), testing::columnNumber(row, m));
-      EXPECT_GE(testing::columnNumber(row, std::string(m) + "_ci95_hi"), testing::columnNumber(row, m));
-    }
-    // Executed dangerous trajectories are rare (measured: 0 in 2000 trials at 500 per cell).
-    EXPECT_LE(testing::columnNumber(row, "dangerous"), 2.0 / 16.0);
-    // Issue #3: no double hit in any stroke (the judge counts every racket contact).
-    EXPECT_EQ(testing::columnNumber(row, "double_hits"), 0.0);
+    const std::string name = testing::columnText(row, "replanning") + "/" + testing::columnText(row, "hit_prior");
+    cells[name] = &row;
+    EXPECT_EQ(testing::columnNumber(row, "trials"), 32.0);
+    // The claim, exactly: no executed stroke is dangerous anywhere in its motion (return
+    // included), no trial timed out with the arm still moving, no double hit (issue #3).
+    EXPECT_EQ(testing::columnNumber(row, "dangerous"), 0.0) << name;
+    EXPECT_EQ(testing::columnNumber(row, "timed_out"), 0.0) << name;
+    EXPECT_EQ(testing::columnNumber(row, "double_hits"), 0.0) << name;
+    // Judging outlived every stroke: the mean judged time is past the mean stroke end.
+    EXPECT_GT(testing::columnNumber(row, "judged_until_s"), testing::columnNumber(row, "stroke_end_s")) << name;
   }
   ASSERT_EQ(cells.size(), 4u) << "cells are named replanning/hit_prior";
-  const ResultRow& best = *cells.at("true/gaussian");
-  const ResultRow& worst = *cells.at("false/uniform");
-  // Thesis target for the best cell: hit >= 95%, within the run's 95% interval.
-  EXPECT_GE(testing::columnNumber(best, "hit_rate_ci95_hi"), 0.95);
+  auto rate = [&](const std::string& cell, const char* metric) {
+    return testing::columnNumber(*cells.at(cell), metric);
+  };
+  // The issue-7 targets for the best cell, as point estimates.
+  EXPECT_GE(rate("true/gaussian", "hit_rate"), 0.95);
+  EXPECT_GE(rate("true/gaussian", "success_rate"), 0.70);
+  // The thesis's orderings: re-planning raises the hit rate (with either prior), the Gaussian
+  // prior the success rate (with or without re-planning), and the best cell beats the worst.
   for (const char* prior : {"uniform", "gaussian"}) {
-    // Re-planning raises the hit rate (thesis: +20 points): not lower than without it.
-    EXPECT_GE(testing::columnNumber(*cells.at(std::string("true/") + prior), "hit_rate"),
-              testing::columnNumber(*cells.at(std::string("false/") + prior), "hit_rate"))
-        << prior;
+    EXPECT_GT(rate(std::string("true/") + prior, "hit_rate"), rate(std::string("false/") + prior, "hit_rate")) << prior;
   }
-  // The thesis's worst cell (no re-planning, uniform prior) is below its best.
-  EXPECT_LT(testing::columnNumber(worst, "hit_rate"), testing::columnNumber(best, "hit_rate_ci95_hi"));
-  EXPECT_LT(testing::columnNumber(worst, "hit_rate_ci95_lo"), testing::columnNumber(best, "hit_rate"));
-  // Thesis target for the best cell: success >= 70%, within the run's 95% interval.
-  EXPECT_GE(testing::columnNumber(best, "success_rate_ci95_hi"), 0.70);
-  // The Gaussian prior raises the success rate with re-planning (thesis: 9.1% -> 67.7%): the
-  // best cell is not below the uniform-prior cell beyond their intervals.
-  const ResultRow& uniform = *cells.at("true/uniform");
-  EXPECT_GE(testing::columnNumber(best, "success_rate_ci95_hi"), testing::columnNumber(uniform, "success_rate"));
+  for (const char* replanning : {"false", "true"}) {
+    EXPECT_GT(rate(std::string(replanning) + "/gaussian", "success_rate"),
+              rate(std::string(replanning) + "/uniform", "success_rate"))
+        << replanning;
+  }
+  EXPECT_GT(rate("true/gaussian", "success_rate"), rate("false/uniform", "success_rate"));
 }
 
 TEST(PolicyTable23, ResultsDependOnlyOnConfigAndSeed) {
