@@ -41,6 +41,25 @@ if(TTLAB_ARCH)
   add_compile_options(-march=${TTLAB_ARCH})
 endif()
 
+# libFuzzer targets (tests/fuzz/): configure a separate build with CC=clang CXX=clang++
+# -DTTLAB_FUZZ=ON. Everything is instrumented (coverage, ASan, UBSan) except the LibTorch half of
+# ttlab_nn: clang 14 cannot compile LibTorch's headers as C++20, so that library is taken from an
+# ordinary gcc build (TTLAB_FUZZ_NN_LIBRARY, e.g. build/libttlab_nn.a); its file-format parser,
+# ttlab_nn_format, has no LibTorch and is instrumented like the rest.
+option(TTLAB_FUZZ "Build the libFuzzer targets in tests/fuzz (clang)" OFF)
+set(TTLAB_FUZZ_NN_LIBRARY "" CACHE FILEPATH "gcc-built libttlab_nn.a for TTLAB_FUZZ builds")
+if(TTLAB_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "TTLAB_FUZZ needs clang (CC=clang CXX=clang++)")
+  endif()
+  if(NOT EXISTS "${TTLAB_FUZZ_NN_LIBRARY}")
+    message(FATAL_ERROR "TTLAB_FUZZ: set TTLAB_FUZZ_NN_LIBRARY to a gcc build's libttlab_nn.a")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g1)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
   set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
@@ -94,9 +113,18 @@ endfunction()
 ttlab_library(ttlab_core GLOBS core/*.cc EXCLUDE "/core/forecast/nn/")
 target_link_libraries(ttlab_core PUBLIC Eigen3::Eigen)
 
-# Neural forecasters: core's math with LibTorch, kept apart so core itself links Eigen only.
-ttlab_library(ttlab_nn GLOBS core/forecast/nn/*.cc)
-target_link_libraries(ttlab_nn PUBLIC ttlab_core ttlab_torch)
+# Neural forecasters: core's math with LibTorch, kept apart so core itself links Eigen only. Their
+# model-file format (no LibTorch) is a library of its own, so that it can be fuzzed.
+ttlab_library(ttlab_nn_format GLOBS core/forecast/nn/model_file.cc)
+target_link_libraries(ttlab_nn_format PUBLIC Eigen3::Eigen)
+if(TTLAB_FUZZ)
+  add_library(ttlab_nn STATIC IMPORTED)
+  set_target_properties(ttlab_nn PROPERTIES IMPORTED_LOCATION "${TTLAB_FUZZ_NN_LIBRARY}")
+  target_link_libraries(ttlab_nn INTERFACE ttlab_nn_format ttlab_core ttlab_torch)
+else()
+  ttlab_library(ttlab_nn GLOBS core/forecast/nn/*.cc EXCLUDE "/model_file\\.cc$")
+  target_link_libraries(ttlab_nn PUBLIC ttlab_nn_format ttlab_core ttlab_torch)
+endif()
 
 ttlab_library(ttlab_vision GLOBS vision/*.cc)
 target_link_libraries(ttlab_vision PUBLIC ttlab_core ${OpenCV_LIBS} yaml-cpp)
@@ -188,3 +216,28 @@ add_dependencies(unit_tests core_tests nn_tests vision_tests sim_tests policies_
 ttlab_tests(experiments_tests experiments GLOBS tests/experiments/*_test.cc
             LINKS "$<LINK_LIBRARY:WHOLE_ARCHIVE,ttlab_runners>" ttlab_lab ttlab_harness)
 add_dependencies(experiments_tests ttlab)
+
+# Fuzzing: the entry functions (tests/fuzz/fuzz_entries.h) serve both the libFuzzer targets and
+# fuzz_tests, which replays the committed corpora and regression inputs in the ordinary build.
+function(ttlab_fuzz_entries name)
+  add_library(${name} STATIC ${CMAKE_SOURCE_DIR}/tests/fuzz/fuzz_entries.cc)
+  target_link_libraries(${name} PUBLIC "$<LINK_LIBRARY:WHOLE_ARCHIVE,ttlab_runners>" ttlab_lab
+                        ttlab_harness)
+  target_compile_definitions(${name} PRIVATE TTLAB_FUZZ_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+endfunction()
+if(TTLAB_FUZZ)
+  ttlab_fuzz_entries(ttlab_fuzz_entries)
+  file(GLOB fuzz_mains CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/fuzz/corpus/*)
+  add_custom_target(fuzz_targets)
+  foreach(dir ${fuzz_mains})
+    get_filename_component(target ${dir} NAME)
+    add_executable(${target}_fuzz ${CMAKE_SOURCE_DIR}/tests/fuzz/fuzz_main.cc)
+    target_compile_definitions(${target}_fuzz PRIVATE TTLAB_FUZZ_TARGET="${target}")
+    target_link_libraries(${target}_fuzz PRIVATE ttlab_fuzz_entries)
+    target_link_options(${target}_fuzz PRIVATE -fsanitize=fuzzer)
+    add_dependencies(fuzz_targets ${target}_fuzz)
+  endforeach()
+else()
+  ttlab_fuzz_entries(ttlab_fuzz_replay)
+  ttlab_tests(fuzz_tests fuzz GLOBS tests/fuzz/*_test.cc LINKS ttlab_fuzz_replay)
+endif()

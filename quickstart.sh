@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # ttlab quick start. Installs what is missing (Debian 12 packages), builds, then
 #   ./quickstart.sh run    runs the main job on the embedded default config (results in results/quickstart)
-#   ./quickstart.sh test   runs every test with ctest (under CI=true also an ASan+UBSan build)
+#   ./quickstart.sh test   runs every test with ctest (under CI=true also an ASan+UBSan build and
+#                          each libFuzzer target for TTLAB_FUZZ_SECONDS, default 20, on its corpus)
 set -euo pipefail
 cd "$(dirname "$0")"
 
@@ -34,6 +35,29 @@ build() {  # build DIR [cmake args...]
   cmake --build "$1" -j "$jobs"
 }
 
+# libFuzzer targets (tests/fuzz/): a clang build whose LibTorch half comes from build/ (see
+# CMakeLists.txt, TTLAB_FUZZ). Each target runs for a fixed time on a copy of its committed corpus;
+# a crash, hang or sanitizer report fails the stage and leaves the input in build-fuzz/findings/.
+fuzz() {
+  local seconds=${TTLAB_FUZZ_SECONDS:-20}
+  CC=clang CXX=clang++ configure build-fuzz -DTTLAB_FUZZ=ON \
+    -DTTLAB_FUZZ_NN_LIBRARY="$PWD/build/libttlab_nn.a"
+  cmake --build build-fuzz -j "$jobs" --target fuzz_targets
+  mkdir -p build-fuzz/findings
+  for corpus in tests/fuzz/corpus/*/; do
+    local target
+    target=$(basename "$corpus")
+    rm -rf "build-fuzz/corpus/$target" && mkdir -p "build-fuzz/corpus/$target"
+    cp "$corpus"* "build-fuzz/corpus/$target/"
+    echo "quickstart: fuzzing $target for ${seconds} s" >&2
+    ASAN_OPTIONS=detect_leaks=0 "build-fuzz/bin/${target}_fuzz" -max_total_time="$seconds" \
+      -timeout=20 -rss_limit_mb=4096 -max_len=65536 -print_final_stats=1 \
+      -artifact_prefix="build-fuzz/findings/${target}-" "build-fuzz/corpus/$target" \
+      2>"build-fuzz/findings/$target.log" || { tail -30 "build-fuzz/findings/$target.log"; exit 1; }
+    grep -E '^stat::number_of_executed_units' "build-fuzz/findings/$target.log" >&2 || true
+  done
+}
+
 cmd=${1:-}
 case "$cmd" in
   run)
@@ -52,6 +76,7 @@ case "$cmd" in
       cmake --build build-asan -j "$jobs" --target unit_tests
       (cd build-asan && ASAN_OPTIONS=detect_leaks=0 ctest --output-on-failure -j "$jobs" \
         --timeout 1500 -L '^(core|nn|vision|sim|policies)$')
+      fuzz
     fi
     ;;
   *)

@@ -197,49 +197,55 @@ void BallClassifier::logitImage(const cv::Mat& rgb, cv::Mat* logit,
   }
 }
 
-void BallClassifier::saveText(const std::string& path) const {
+std::string BallClassifier::toText() const {
   std::ostringstream out;
   out.precision(17);
   out << "ttlab-ball-classifier 1\n" << bias_ << "\n";
   for (double w : weights_) out << w << "\n";
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream file(tmp, std::ios::binary | std::ios::trunc);
-    if (!file) throw std::runtime_error("BallClassifier::saveText: cannot open " + tmp);
-    file << out.str();
-    if (!file) throw std::runtime_error("BallClassifier::saveText: cannot write " + tmp);
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    throw std::runtime_error("BallClassifier::saveText: cannot rename " + tmp + " to " + path);
-  }
+  return out.str();
 }
 
-BallClassifier BallClassifier::loadText(const std::string& path) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) throw std::runtime_error(path + ": cannot open classifier file");
+BallClassifier BallClassifier::fromText(const std::string& text, const std::string& source) {
+  std::istringstream file(text);
   std::string magic;
   std::getline(file, magic);
   if (magic != "ttlab-ball-classifier 1") {
-    throw std::runtime_error(path + ":1: expected \"ttlab-ball-classifier 1\", got \"" + magic +
-                             "\"");
+    throw std::runtime_error(source + ":1: expected \"ttlab-ball-classifier 1\", got \"" +
+                             magic.substr(0, 80) + "\"");
   }
   auto read = [&](int line) {
-    std::string text;
-    if (!std::getline(file, text)) {
-      throw std::runtime_error(path + ":" + std::to_string(line) + ": missing value (expected 76)");
+    std::string value;
+    if (!std::getline(file, value)) {
+      throw std::runtime_error(source + ":" + std::to_string(line) +
+                               ": missing value (expected 76)");
     }
     char* end = nullptr;
-    const double v = std::strtod(text.c_str(), &end);
-    if (end == text.c_str() || *end != '\0' || !std::isfinite(v)) {
-      throw std::runtime_error(path + ":" + std::to_string(line) + ": expected a number, got \"" +
-                               text + "\"");
+    const double v = std::strtod(value.c_str(), &end);
+    if (end == value.c_str() || *end != '\0' || !std::isfinite(v)) {
+      throw std::runtime_error(source + ":" + std::to_string(line) +
+                               ": expected a finite number, got \"" + value.substr(0, 80) + "\"");
     }
     return v;
   };
   const double bias = read(2);
   std::array<double, kWeights> w;
   for (int i = 0; i < kWeights; ++i) w[i] = read(3 + i);
+  std::string rest;
+  while (std::getline(file, rest)) {
+    if (!rest.empty()) {
+      throw std::runtime_error(source + ":" + std::to_string(kWeights + 3) +
+                               ": unexpected text after the 76 values");
+    }
+  }
   return BallClassifier(w, bias);
+}
+
+BallClassifier BallClassifier::loadText(const std::string& path) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) throw std::runtime_error(path + ": cannot open classifier file");
+  std::ostringstream text;
+  text << file.rdbuf();
+  return fromText(text.str(), path);
 }
 
 BallClassifier trainBallClassifier(const std::vector<LabelledImage>& images,

@@ -14,8 +14,9 @@
 // image of that size. Logits rather than probabilities go to Algorithm 6: sigmoid is monotone, so
 // thresholds map one-to-one (logit(T)) and the 300k exp() calls are saved.
 //
-// File format (text, saveText/loadText): "ttlab-ball-classifier 1", then the bias, then 75
-// weights in (dy, dx, ch) order, one per line.
+// File format (text, toText/fromText): "ttlab-ball-classifier 1", then the bias, then 75 finite
+// weights in (dy, dx, ch) order, one per line. Files are written by the caller through
+// experiments/harness/atomic_file.h (vision keeps no writer of its own).
 #pragma once
 
 #include <array>
@@ -55,7 +56,9 @@ class BallClassifier {
   // `padded` is scratch (float planes with replicated borders), reused across calls.
   void logitImage(const cv::Mat& rgb, cv::Mat* logit, std::vector<float>* padded) const;
 
-  void saveText(const std::string& path) const;
+  std::string toText() const;
+  // Throws std::runtime_error "<source>:<line>: <problem>" on anything but the format above.
+  static BallClassifier fromText(const std::string& text, const std::string& source);
   static BallClassifier loadText(const std::string& path);
 
  private:

@@ -154,22 +154,6 @@ std::string rigToYaml(const CameraRig& rig) {
   return std::string(out.c_str()) + "\n";
 }
 
-void writeRigYaml(const CameraRig& rig, const std::string& path) {
-  const std::string text = rigToYaml(rig);
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream file(tmp, std::ios::binary | std::ios::trunc);
-    if (!file) throw std::runtime_error("writeRigYaml: cannot open " + tmp + " for writing");
-    file << text;
-    file.flush();
-    if (!file) throw std::runtime_error("writeRigYaml: cannot write " + tmp);
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error("writeRigYaml: cannot rename " + tmp + " to " + path);
-  }
-}
-
 CameraRig rigFromYaml(const std::string& text, const std::string& source) {
   YAML::Node root;
   try {

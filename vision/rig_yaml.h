@@ -10,7 +10,7 @@
 //         R_WC: [[..3..], [..3..], [..3..]]  # rows; columns are the camera axes in W
 //       P: [[..4..], [..4..], [..4..]]       # K [R_CW | p_CW], rows
 //
-// writeRigYaml writes all three (P is derived, for users of other tools). readRigYaml accepts a
+// rigToYaml writes all three (P is derived, for users of other tools). readRigYaml accepts a
 // camera given by intrinsics + X_WC (P, if present too, must agree to 1e-6 relative), or by P
 // alone (decomposed into K, R and the centre; a zero-skew K is required). Names must be unique.
 // Errors name the file, the camera and the field.
@@ -22,8 +22,7 @@
 
 namespace ttlab::vision {
 
-// Throws std::runtime_error if the file cannot be written (written atomically: temp + rename).
-void writeRigYaml(const CameraRig& rig, const std::string& path);
+// The file's text; callers write it through experiments/harness/atomic_file.h.
 std::string rigToYaml(const CameraRig& rig);
 
 // Throws std::runtime_error "<path>: <camera>: <field>: <problem>" on bad input.

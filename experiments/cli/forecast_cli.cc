@@ -21,6 +21,7 @@
 #include <string>
 #include <unistd.h>
 
+#include "experiments/harness/atomic_file.h"
 #include "experiments/harness/config_tree.h"
 #include "experiments/lab/forecast_data.h"
 #include "experiments/harness/params.h"
@@ -67,11 +68,11 @@ int trainForecaster(const TrainArgs& args) {
   nn::TrainReport report;
   if (model == "tvae") {
     const auto m = nn::TvaeForecaster::train(data.observed, tvae, options, &report);
-    m.save(args.out);
+    writeFileAtomically(args.out, m.toBytes());
   } else {
     nn::LstmConfig c = lstm;
     const auto m = nn::LstmForecaster::train(data.observed, c, options, &report);
-    m.save(args.out);
+    writeFileAtomically(args.out, m.toBytes());
   }
   std::fprintf(stderr,
                "train forecaster: best validation loss %.4f at epoch %d of %zu%s, %.1f s; "

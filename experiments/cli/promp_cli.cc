@@ -1,14 +1,9 @@
 // `ttlab promp train|predict|condition`: ProMPs on users' own demonstrations (thesis ch. 2).
 //
-// Demonstrations CSV: header `demo,t,<one column per DoF>`, rows grouped by demo (a demo's rows
-// are contiguous), t in seconds, non-decreasing within a demo. An empty or "nan" DoF field is a
-// missing sample. Malformed input (ragged rows, text in numbers, one-sample demos, zero
-// duration, decreasing time) is an error naming file:line:column; nothing is written then.
-//
-// Model JSON ("format": "ttlab-promp-1"): basis {num_rbf, rbf_width, poly_degree, size},
-// dofs (names), mu_w (KD, DoF-major), Sigma_w (KD x KD rows), Sigma_y (D x D rows), training
-// {method, iterations, converged, log_likelihood per iteration, num_demos, num_samples,
-// mean_duration_s}, and for conditioned models a `conditioned_on` list.
+// The demonstrations CSV and the model JSON are described, and parsed, in
+// experiments/lab/input_files.h; malformed input is an error naming file:line:column, and nothing
+// is written then. The model's `training` record: {method, iterations, converged, log_likelihood
+// per iteration, num_demos, num_samples, mean_duration_s, source}.
 #include <CLI/CLI.hpp>
 #include <cctype>
 #include <cmath>
@@ -27,96 +22,12 @@
 #include "experiments/harness/atomic_file.h"
 #include "experiments/harness/csv.h"
 #include "experiments/cli/subcommand.h"
+#include "experiments/lab/input_files.h"
 
 namespace ttlab::experiments {
 namespace {
 
 using nlohmann::json;
-
-constexpr const char* kFormat = "ttlab-promp-1";
-
-struct DemoSet {
-  std::vector<std::string> dof_names;
-  std::vector<Demonstration> demos;
-};
-
-bool isMissing(const std::string& text) {
-  std::string lower;
-  for (char c : text) {
-    if (!std::isspace(static_cast<unsigned char>(c))) lower += static_cast<char>(std::tolower(c));
-  }
-  return lower.empty() || lower == "nan";
-}
-
-std::string where(const CsvTable& table, std::size_t r, int col) {
-  return table.source + ":" + std::to_string(table.row_lines.at(r)) + ":" + std::to_string(col + 1);
-}
-
-DemoSet readDemonstrations(const std::string& path) {
-  const CsvTable table = readCsvFile(path);
-  if (table.header.size() < 3 || table.header[0] != "demo" || table.header[1] != "t") {
-    std::string got;
-    for (std::size_t i = 0; i < table.header.size(); ++i) got += (i ? "," : "") + table.header[i];
-    throw std::runtime_error(path + ":1:1: header must be demo,t,<dof columns>, got \"" + got +
-                             "\"");
-  }
-  TTLAB_CHECK(!table.rows.empty(), "promp train", path, " has no demonstration rows");
-  DemoSet set;
-  set.dof_names.assign(table.header.begin() + 2, table.header.end());
-  const int dofs = static_cast<int>(set.dof_names.size());
-  // Group contiguous rows by demo label.
-  struct Span {
-    std::string label;
-    std::size_t first, last;  // row indices, inclusive
-  };
-  std::vector<Span> spans;
-  for (std::size_t r = 0; r < table.rows.size(); ++r) {
-    const std::string& label = table.rows[r][0];
-    if (!spans.empty() && spans.back().label == label) {
-      spans.back().last = r;
-      continue;
-    }
-    for (const Span& s : spans) {
-      if (s.label == label) {
-        throw std::runtime_error(where(table, r, 0) + ": column 'demo': rows of demo '" + label +
-                                 "' are not contiguous (it also appears on line " +
-                                 std::to_string(table.row_lines[s.first]) + ")");
-      }
-    }
-    spans.push_back({label, r, r});
-  }
-  for (const Span& s : spans) {
-    const int n = static_cast<int>(s.last - s.first + 1);
-    if (n < 2) {
-      throw std::runtime_error(where(table, s.first, 0) + ": column 'demo': demo '" + s.label +
-                               "' has 1 sample, expected >= 2");
-    }
-    Demonstration demo;
-    demo.t_s.resize(n);
-    demo.y.resize(n, dofs);
-    for (int i = 0; i < n; ++i) {
-      const std::size_t r = s.first + static_cast<std::size_t>(i);
-      demo.t_s[i] = csvNumber(table, r, 1);
-      if (i > 0 && demo.t_s[i] < demo.t_s[i - 1]) {
-        throw std::runtime_error(where(table, r, 1) + ": column 't': time decreases from " +
-                                 formatNumber(demo.t_s[i - 1]) + " to " +
-                                 formatNumber(demo.t_s[i]) + " within demo '" + s.label + "'");
-      }
-      for (int d = 0; d < dofs; ++d) {
-        const std::string& text = table.rows[r][static_cast<std::size_t>(d + 2)];
-        demo.y(i, d) = isMissing(text) ? std::numeric_limits<double>::quiet_NaN()
-                                       : csvNumber(table, r, d + 2);
-      }
-    }
-    if (demo.t_s[n - 1] <= demo.t_s[0]) {
-      throw std::runtime_error(where(table, s.last, 1) + ": column 't': demo '" + s.label +
-                               "' has zero duration (t = " + formatNumber(demo.t_s[0]) +
-                               " on all its rows)");
-    }
-    set.demos.push_back(std::move(demo));
-  }
-  return set;
-}
 
 json matrixJson(const Eigen::MatrixXd& m) {
   json rows = json::array();
@@ -134,70 +45,7 @@ json vectorJson(const Eigen::VectorXd& v) {
   return out;
 }
 
-// A loaded model: the ProMP plus the JSON it came from (names, stats, history are kept).
-struct ModelFile {
-  json doc;
-  std::vector<std::string> dof_names;
-  std::unique_ptr<ProMP> promp;
-};
-
-const json& field(const json& doc, const std::string& key, const std::string& path) {
-  if (!doc.is_object() || !doc.contains(key)) {
-    throw std::runtime_error(path + ": model has no '" + key + "'");
-  }
-  return doc.at(key);
-}
-
-Eigen::MatrixXd matrixFrom(const json& j, int rows, int cols, const std::string& name,
-                           const std::string& path) {
-  if (!j.is_array() || static_cast<int>(j.size()) != rows) {
-    throw std::runtime_error(path + ": '" + name + "' must have " + std::to_string(rows) + " rows");
-  }
-  Eigen::MatrixXd m(rows, cols);
-  for (int i = 0; i < rows; ++i) {
-    if (!j[i].is_array() || static_cast<int>(j[i].size()) != cols) {
-      throw std::runtime_error(path + ": '" + name + "' row " + std::to_string(i) + " must have " +
-                               std::to_string(cols) + " numbers");
-    }
-    for (int c = 0; c < cols; ++c) m(i, c) = j[i][c].get<double>();
-  }
-  return m;
-}
-
-ModelFile loadModel(const std::string& path) {
-  ModelFile model;
-  try {
-    model.doc = json::parse(readFile(path));
-  } catch (const json::parse_error& e) {
-    throw std::runtime_error(path + ": not valid JSON: " + e.what());
-  }
-  try {
-    if (field(model.doc, "format", path) != kFormat) {
-      throw std::runtime_error(path + ": format is not " + std::string(kFormat));
-    }
-    const json& b = field(model.doc, "basis", path);
-    const BasisFunctions basis({.num_rbf = field(b, "num_rbf", path).get<int>(),
-                                .rbf_width = field(b, "rbf_width", path).get<double>(),
-                                .poly_degree = field(b, "poly_degree", path).get<int>()});
-    model.dof_names = field(model.doc, "dofs", path).get<std::vector<std::string>>();
-    const int dofs = static_cast<int>(model.dof_names.size());
-    const int n = basis.size() * dofs;
-    const std::vector<double> mu = field(model.doc, "mu_w", path).get<std::vector<double>>();
-    if (static_cast<int>(mu.size()) != n) {
-      throw std::runtime_error(path + ": 'mu_w' has " + std::to_string(mu.size()) +
-                               " entries, expected " + std::to_string(n));
-    }
-    model.promp = std::make_unique<ProMP>(
-        basis, dofs, Eigen::Map<const Eigen::VectorXd>(mu.data(), n),
-        matrixFrom(field(model.doc, "Sigma_w", path), n, n, "Sigma_w", path),
-        matrixFrom(field(model.doc, "Sigma_y", path), dofs, dofs, "Sigma_y", path));
-  } catch (const json::exception& e) {
-    throw std::runtime_error(path + ": malformed model: " + e.what());
-  } catch (const std::invalid_argument& e) {
-    throw std::runtime_error(path + ": invalid model: " + e.what());
-  }
-  return model;
-}
+PrompModel loadModel(const std::string& path) { return parsePrompModel(readFile(path), path); }
 
 void setParameters(json& doc, const ProMP& p) {
   doc["mu_w"] = vectorJson(p.meanWeights());
@@ -237,13 +85,13 @@ int train(const TrainArgs& args) {
   const LearningMethod method = parseLearningMethod(args.method);
   const BasisFunctions basis(
       {.num_rbf = args.rbf, .rbf_width = args.rbf_width, .poly_degree = args.poly});
-  const DemoSet set = readDemonstrations(args.demos);
+  const DemoSet set = parseDemonstrations(readFile(args.demos), args.demos);
   LearningReport report;
   const ProMP promp = learnProMP(
       basis, set.demos,
       {.method = method, .iterations = args.iterations, .tolerance = args.tolerance}, &report);
   json doc;
-  doc["format"] = kFormat;
+  doc["format"] = kPrompFormat;
   doc["basis"] = {{"num_rbf", args.rbf},
                   {"rbf_width", args.rbf_width},
                   {"poly_degree", args.poly},
@@ -268,7 +116,7 @@ int train(const TrainArgs& args) {
 }
 
 int predict(const std::string& model_path, const std::string& z_text) {
-  const ModelFile model = loadModel(model_path);
+  const PrompModel model = loadModel(model_path);
   const std::vector<double> zs = parseList(z_text, "--z");
   json out;
   out["z"] = zs;
@@ -293,7 +141,7 @@ struct ConditionArgs {
 };
 
 int condition(const ConditionArgs& args) {
-  ModelFile model = loadModel(args.model);
+  PrompModel model = loadModel(args.model);
   const int dofs = model.promp->dofs();
   const std::vector<double> q = parseList(args.q, "--q");
   if (static_cast<int>(q.size()) != dofs) {

@@ -127,7 +127,7 @@ void writeRigFiles(const std::vector<sim::CameraModel>& cameras, const std::stri
   writeFileAtomically((fs::path(out_dir) / "cameras.xml").string(), sim::rigToMjcf(cameras));
   vision::CameraRig rig;
   for (const sim::CameraModel& camera : cameras) rig.cameras.push_back(toVisionCamera(camera));
-  vision::writeRigYaml(rig, (fs::path(out_dir) / "rig.yaml").string());
+  writeFileAtomically((fs::path(out_dir) / "rig.yaml").string(), vision::rigToYaml(rig));
 }
 
 cv::Mat toBgr(const sim::RgbImage& image) {

@@ -33,6 +33,7 @@
 #include "experiments/harness/config_tree.h"
 #include "experiments/harness/csv.h"
 #include "experiments/cli/subcommand.h"
+#include "experiments/lab/input_files.h"
 #include "experiments/lab/vision_rendered.h"
 #include "vision/ball_classifier.h"
 #include "vision/ball_detector.h"
@@ -54,42 +55,7 @@ struct TriangulateArgs {
 
 int triangulateCommand(const TriangulateArgs& args) {
   const vision::CameraRig rig = vision::readRigYaml(args.rig);
-  const CsvTable table = readCsvFile(args.obs);
-  int col[4];
-  const char* names[4] = {"frame", "camera", "u", "v"};
-  for (int k = 0; k < 4; ++k) {
-    col[k] = table.column(names[k]);
-    if (col[k] < 0) {
-      throw std::runtime_error(args.obs + ":1: missing column '" + names[k] +
-                               "' (expected frame,camera,u,v)");
-    }
-  }
-  std::map<long long, std::vector<vision::Observation>> frames;
-  std::map<long long, std::set<int>> seen;
-  for (std::size_t r = 0; r < table.rows.size(); ++r) {
-    const std::string where = args.obs + ":" + std::to_string(table.row_lines[r]);
-    const double frame = csvNumber(table, r, col[0]);
-    if (frame < 0 || frame != std::floor(frame) || frame > 9e15) {
-      throw std::runtime_error(where + ": column 'frame': expected an integer >= 0, got \"" +
-                               table.rows[r][col[0]] + "\"");
-    }
-    const std::string& camera = table.rows[r][col[1]];
-    const int index = rig.find(camera);
-    if (index < 0) {
-      std::string known;
-      for (const auto& c : rig.cameras) known += (known.empty() ? "" : ", ") + c.name();
-      throw std::runtime_error(where + ": column 'camera': unknown camera \"" + camera +
-                               "\" (the rig has " + known + ")");
-    }
-    const double u = csvNumber(table, r, col[2]);
-    const double v = csvNumber(table, r, col[3]);
-    const auto id = static_cast<long long>(frame);
-    if (!seen[id].insert(index).second) {
-      throw std::runtime_error(where + ": camera \"" + camera + "\" appears twice in frame " +
-                               std::to_string(id));
-    }
-    frames[id].push_back({index, u, v});
-  }
+  const DetectionFrames frames = parseDetections(readFile(args.obs), args.obs, rig);
 
   vision::ConsensusOptions options;
   options.method = vision::parseConsensusMethod(args.method);
@@ -178,7 +144,7 @@ int trainCommand(const TrainArgs& args) {
   std::printf("  detector: %d of %d balls found, %d false detections, centroid error mean %.3f px max %.3f px\n",
               detected, with_ball, false_detections, detected > 0 ? error_sum / detected : NAN,
               error_max);
-  classifier.saveText(args.out);
+  writeFileAtomically(args.out, classifier.toText());
   std::printf("saved %s\n", args.out.c_str());
   return 0;
 }

@@ -108,14 +108,18 @@ bool ConfigValue::wasRead(std::string_view key) const {
   return std::find(read_.begin(), read_.end(), key) != read_.end();
 }
 
-std::vector<std::string> ConfigValue::unreadKeys() const {
-  std::vector<std::string> out;
+std::vector<UnreadKey> ConfigValue::unreadKeys() const {
+  std::vector<UnreadKey> out;
   if (kind_ != Kind::kMap) return out;
-  for (const auto& [k, v] : entries_) {
+  for (std::size_t i = 0; i < entries_.size(); ++i) {
+    const auto& [k, v] = entries_[i];
     if (!wasRead(k)) {
-      out.push_back(k);
+      out.push_back(UnreadKey{k, key_locations_[i], read_});
     } else if (v.isMap() && !v.read_.empty()) {
-      for (const std::string& sub : v.unreadKeys()) out.push_back(k + "." + sub);
+      for (UnreadKey& sub : v.unreadKeys()) {
+        sub.path = k + "." + sub.path;
+        out.push_back(std::move(sub));
+      }
     }
   }
   return out;

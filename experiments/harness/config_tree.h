@@ -37,6 +37,15 @@ class ConfigError : public std::runtime_error {
   Location where_;
 };
 
+// A key that no reader asked for, found by ConfigValue::unreadKeys. It owns everything an
+// "unknown key" error needs, so reporting never looks the key up again: a key may itself contain
+// dots ("a.b: 1"), which a dotted-path lookup would misread.
+struct UnreadKey {
+  std::string path;                // relative to the node searched, parts joined by "."
+  Location where;                  // where the key itself was written
+  std::vector<std::string> known;  // keys its map was asked for, in the order first asked
+};
+
 class ConfigValue {
  public:
   enum class Kind { kNull, kScalar, kSequence, kMap };
@@ -81,8 +90,8 @@ class ConfigValue {
   bool wasRead(std::string_view key) const;
   // Keys asked for (present or not), in the order first asked.
   const std::vector<std::string>& readKeys() const { return read_; }
-  // Keys of this map never read, paths relative to this node ("a.b"), recursing into read maps.
-  std::vector<std::string> unreadKeys() const;
+  // Keys of this map never read, recursing into maps that were read from, in file order.
+  std::vector<UnreadKey> unreadKeys() const;
   void clearReadMarks() const;
 
   // Follows a dotted path ("params.gun.speed"); nullptr if any part is missing.

@@ -255,11 +255,15 @@ ResolvedConfig resolveConfig(const RunOptions& options) {
   }
   rejectUnreadKeys(root, "");
 
+  // Capped at every factor: the product of many sweep lists would wrap around.
+  constexpr std::size_t kMaxCells = 100000;
   std::size_t total = 1;
-  for (const auto& [k, values] : sweep) total *= values->items().size();
-  if (total > 100000) {
+  for (const auto& [k, values] : sweep) {
+    total = std::min(total * values->items().size(), kMaxCells + 1);
+  }
+  if (total > kMaxCells) {
     throw ConfigError(root.find("sweep")->where(), "sweep",
-                      "the sweep has " + std::to_string(total) + " cells (expected <= 100000)");
+                      "the sweep has more than 100000 cells (expected <= 100000)");
   }
   for (std::size_t index = 0; index < total; ++index) {
     SweepCell cell;

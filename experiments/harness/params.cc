@@ -240,22 +240,15 @@ Params Params::section(std::string_view key) const {
 const ConfigValue* Params::raw(std::string_view key) const { return lookup(key); }
 
 void rejectUnreadKeys(const ConfigValue& node, const std::string& path) {
-  const std::vector<std::string> unread = node.unreadKeys();
+  const std::vector<UnreadKey> unread = node.unreadKeys();
   if (unread.empty()) return;
-  const std::string& first = unread.front();
-  // Locate the offending key and collect the keys its map does know.
-  const ConfigValue* parent = &node;
-  std::string leaf = first;
-  if (std::size_t dot = first.rfind('.'); dot != std::string::npos) {
-    parent = node.at(first.substr(0, dot));
-    leaf = first.substr(dot + 1);
-  }
+  const UnreadKey& first = unread.front();
   std::string known;
-  for (const std::string& k : parent->readKeys()) known += (known.empty() ? "" : ", ") + k;
+  for (const std::string& k : first.known) known += (known.empty() ? "" : ", ") + k;
   std::string message = "unknown key";
   if (!known.empty()) message += " (known here: " + known + ")";
-  const std::string full = path.empty() ? first : path + "." + first;
-  throw ConfigError(parent->keyLocation(leaf), full, message);
+  const std::string full = path.empty() ? first.path : path + "." + first.path;
+  throw ConfigError(first.where, full, message);
 }
 
 }  // namespace ttlab::experiments

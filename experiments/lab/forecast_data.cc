@@ -135,9 +135,11 @@ std::shared_ptr<const BallForecaster> loadForecasterModel(const std::string& pat
   const auto kind_at = text.find("\nkind ");
   const std::string kind =
       kind_at == std::string::npos ? "" : text.substr(kind_at + 6, text.find('\n', kind_at + 1) - kind_at - 6);
-  if (kind == "lstm") return std::make_shared<nn::LstmForecaster>(nn::LstmForecaster::load(path));
+  if (kind == "lstm") {
+    return std::make_shared<nn::LstmForecaster>(nn::LstmForecaster::fromBytes(text, path));
+  }
   // Anything else goes to the TVAE loader, whose error names what is wrong with the file.
-  return std::make_shared<nn::TvaeForecaster>(nn::TvaeForecaster::load(path));
+  return std::make_shared<nn::TvaeForecaster>(nn::TvaeForecaster::fromBytes(text, path));
 }
 
 void writeFlightCsv(const std::string& path, const FlightDataSet& data) {
@@ -161,8 +163,10 @@ void writeFlightCsv(const std::string& path, const FlightDataSet& data) {
   writeFileAtomically(path, w.str());
 }
 
-FlightDataSet readFlightCsv(const std::string& path) {
-  const CsvTable t = readCsvFile(path);
+FlightDataSet readFlightCsv(const std::string& path) { return parseFlightCsv(readFile(path), path); }
+
+FlightDataSet parseFlightCsv(const std::string& text, const std::string& path) {
+  const CsvTable t = parseCsv(text, path);
   const char* names[] = {"flight", "frame", "t_s", "obs_x_m", "obs_y_m", "obs_z_m",
                          "true_x_m", "true_y_m", "true_z_m"};
   int col[9];
@@ -175,11 +179,22 @@ FlightDataSet readFlightCsv(const std::string& path) {
   auto value = [&](std::size_t r, int c) {
     return t.rows[r][c].empty() ? kNaN : csvNumber(t, r, c);
   };
+  // A whole number in [0, 1e9]: a flight id or frame index.
+  auto index_value = [&](std::size_t r, int c) {
+    const double v = csvNumber(t, r, c);
+    if (v < 0 || v > 1e9 || v != std::floor(v)) {
+      throw std::runtime_error(path + ":" + std::to_string(t.row_lines[r]) + ":" +
+                               std::to_string(c + 1) + ": column '" + t.header[c] +
+                               "': expected a whole number in [0, 1e9], got \"" +
+                               t.rows[r][c].substr(0, 40) + "\"");
+    }
+    return static_cast<long>(v);
+  };
   FlightDataSet d;
   std::map<long, std::size_t> index;
   for (std::size_t r = 0; r < t.rows.size(); ++r) {
-    const long flight = std::lround(csvNumber(t, r, col[0]));
-    const long frame = std::lround(csvNumber(t, r, col[1]));
+    const long flight = index_value(r, col[0]);
+    const long frame = index_value(r, col[1]);
     auto [it, inserted] = index.emplace(flight, d.observed.size());
     if (inserted) {
       d.observed.emplace_back();

@@ -75,5 +75,7 @@ std::shared_ptr<const BallForecaster> loadForecasterModel(const std::string& pat
 void writeFlightCsv(const std::string& path, const FlightDataSet& data);
 // Throws std::runtime_error naming path and line on a malformed file.
 FlightDataSet readFlightCsv(const std::string& path);
+// The same from the file's text; `path` names it in errors.
+FlightDataSet parseFlightCsv(const std::string& text, const std::string& path);
 
 }  // namespace ttlab::experiments

@@ -159,6 +159,13 @@ std::vector<std::vector<Eigen::Vector3d>> readRecordedFlights(const std::string&
     flights[id].push_back(p);
     if (net_hit != nullptr && number(c_net) != 0) (*net_hit)[id] = 1;
   }
+  if (flights.empty()) throw std::runtime_error(path + ": no trajectories (only a header)");
+  for (std::size_t id = 0; id < frames.size(); ++id) {
+    if (frames[id] == 0) {
+      throw std::runtime_error(path + ": trajectory " + std::to_string(id) +
+                               " has no rows (trajectory ids must be consecutive from 0)");
+    }
+  }
   return flights;
 }
 

@@ -61,7 +61,8 @@ class GeometricVision {
 // the frames from the first with z < floor_z_m on are cut: the ball has reached the floor).
 // `net_hit` (may be null) receives per trajectory whether its kept frames touched the net (the
 // file's net_hit column, then required). Throws std::runtime_error naming the file and line on a
-// malformed file.
+// malformed file, one without trajectories, or one whose trajectory ids skip a number. A
+// trajectory that starts below the floor is kept with no frames.
 std::vector<std::vector<Eigen::Vector3d>> readRecordedFlights(const std::string& dataset_dir,
                                                               double floor_z_m,
                                                               std::vector<char>* net_hit = nullptr);

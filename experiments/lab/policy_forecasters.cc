@@ -8,6 +8,7 @@
 #include "core/forecast/ekf_forecaster.h"
 #include "core/forecast/physics_forecaster.h"
 #include "core/random.h"
+#include "experiments/harness/atomic_file.h"
 #include "experiments/lab/forecast_data.h"
 
 namespace ttlab::experiments {
@@ -97,7 +98,8 @@ std::shared_ptr<const BallForecaster> makePolicyForecaster(const PolicyForecaste
                                                      setup.tvae_samples);
   };
   if (setup.kind == "tvae" && !setup.tvae_model.empty()) {
-    auto model = std::make_shared<const nn::TvaeForecaster>(nn::TvaeForecaster::load(setup.tvae_model));
+    auto model = std::make_shared<const nn::TvaeForecaster>(
+        nn::TvaeForecaster::fromBytes(readFile(setup.tvae_model), setup.tvae_model));
     const nn::TvaeConfig config = model->config();
     return wrapTvae(std::move(model), config);
   }

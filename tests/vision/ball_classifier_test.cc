@@ -2,6 +2,7 @@
 #include "vision/ball_classifier.h"
 
 #include <filesystem>
+#include <fstream>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -91,7 +92,7 @@ TEST(BallClassifierTest, SaveLoadRoundTrip) {
   for (int i = 0; i < BallClassifier::kWeights; ++i) w[i] = 0.01 * i - 0.3;
   const BallClassifier c(w, -4.25);
   const std::string path = (std::filesystem::temp_directory_path() / "ttlab_classifier_test.txt").string();
-  c.saveText(path);
+  std::ofstream(path, std::ios::binary) << c.toText();
   const BallClassifier back = BallClassifier::loadText(path);
   std::filesystem::remove(path);
   EXPECT_EQ(back.bias(), c.bias());

@@ -28,7 +28,7 @@ TEST(RigYamlTest, RoundTripThroughAFileKeepsEveryCamera) {
   const CameraRig rig = ring(5);
   const std::string path =
       (std::filesystem::temp_directory_path() / "ttlab_rig_yaml_test.yaml").string();
-  writeRigYaml(rig, path);
+  std::ofstream(path, std::ios::binary) << rigToYaml(rig);
   const CameraRig back = readRigYaml(path);
   std::filesystem::remove(path);
   ASSERT_EQ(back.cameras.size(), rig.cameras.size());

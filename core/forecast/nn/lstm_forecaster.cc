@@ -324,7 +324,7 @@ BallForecast LstmForecaster::forecast(std::span<const BallObservation> observati
 
 const LstmConfig& LstmForecaster::config() const { return impl_->config; }
 
-void LstmForecaster::save(const std::string& path) const {
+std::string LstmForecaster::toBytes() const {
   const LstmConfig& c = impl_->config;
   detail::HeaderFields fields = {
       {"dt_s", detail::headerNumber(c.dt_s)},
@@ -333,17 +333,18 @@ void LstmForecaster::save(const std::string& path) const {
       {"train_window_steps", std::to_string(c.train_window_steps)},
   };
   impl_->norm.write(&fields);
-  detail::writeModelFile(path, "lstm", fields, *impl_->net);
+  return detail::modelFileBytes("lstm", fields, *impl_->net);
 }
 
-LstmForecaster LstmForecaster::load(const std::string& path) {
-  const detail::ModelFile file = detail::readModelFile(path, "lstm");
+LstmForecaster LstmForecaster::fromBytes(const std::string& bytes, const std::string& source) {
+  const detail::ModelFile file = detail::parseModelFile(bytes, source, "lstm");
   auto impl = std::make_shared<Impl>();
   LstmConfig& c = impl->config;
   c.dt_s = file.number("dt_s");
-  c.hidden_units = file.integer("hidden_units");
-  c.layers = file.integer("layers");
-  c.train_window_steps = file.integer("train_window_steps");
+  // Bounds far above any trained model's, so a corrupt header cannot ask for a huge network.
+  c.hidden_units = file.integer("hidden_units", 1, 4096);
+  c.layers = file.integer("layers", 1, 64);
+  c.train_window_steps = file.integer("train_window_steps", 2, 1000000);
   try {
     checkConfig(c);
   } catch (const std::invalid_argument& e) {

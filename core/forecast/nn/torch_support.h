@@ -1,21 +1,13 @@
-// Internal to core/nn (included only by the .cc files that already pay for LibTorch headers):
-// the model file format, position normalisation and small tensor helpers.
-//
-// Model file: a text header, then LibTorch's archive of the parameters.
-//   ttlab-nn-model 1
-//   kind <tvae|lstm>
-//   <key> <value>            one line per config field, written and read by the model
-//   payload <bytes> <fnv1a64 hex>
-//   <payload bytes>
-// A wrong magic, kind, truncated or altered payload, or parameter shapes that do not match the
-// header's config are std::runtime_error naming the path and what is wrong.
+// Internal to core/forecast/nn (included only by the .cc files that already pay for LibTorch
+// headers): model-file bytes from a module's parameters, position normalisation and small tensor
+// helpers. The file format itself is core/forecast/nn/model_file.h; a header whose config does not
+// match the stored parameter shapes is a std::runtime_error naming the file and the parameter.
 #pragma once
 
 #include <torch/torch.h>
 
 #include <Eigen/Core>
 #include <cstdint>
-#include <fstream>
 #include <map>
 #include <span>
 #include <sstream>
@@ -26,134 +18,18 @@
 #include "core/forecast/ball_forecaster.h"
 #include "core/check.h"
 #include "core/ball/trajectory_cleaning.h"
+#include "core/forecast/nn/model_file.h"
 
 namespace ttlab::nn::detail {
 
-inline std::uint64_t fnv1a64(const std::string& bytes) {
-  std::uint64_t h = 0xcbf29ce484222325ull;
-  for (unsigned char c : bytes) {
-    h ^= c;
-    h *= 0x100000001b3ull;
-  }
-  return h;
-}
-
-using HeaderFields = std::vector<std::pair<std::string, std::string>>;
-
-// Header values that read back exactly: 17 significant digits; vectors as "x,y,z".
-inline std::string headerNumber(double v) {
-  std::ostringstream out;
-  out.precision(17);
-  out << v;
-  return out.str();
-}
-inline std::string headerVector3(const Eigen::Vector3d& v) {
-  return headerNumber(v.x()) + "," + headerNumber(v.y()) + "," + headerNumber(v.z());
-}
-
-inline void writeModelFile(const std::string& path, const std::string& kind,
-                           const HeaderFields& fields, const torch::nn::Module& module) {
+// The model file's bytes: `fields` in the header, `module`'s parameters as the payload.
+inline std::string modelFileBytes(const std::string& kind, const HeaderFields& fields,
+                                  const torch::nn::Module& module) {
   torch::serialize::OutputArchive archive;
   for (const auto& p : module.named_parameters()) archive.write(p.key(), p.value());
-  std::ostringstream payload_stream;
-  archive.save_to(payload_stream);
-  const std::string payload = payload_stream.str();
-  std::ostringstream out;
-  out << "ttlab-nn-model 1\nkind " << kind << "\n";
-  for (const auto& [k, v] : fields) out << k << " " << v << "\n";
-  out << "payload " << payload.size() << " " << std::hex << fnv1a64(payload) << "\n";
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream file(tmp, std::ios::binary | std::ios::trunc);
-    if (!file) throw std::runtime_error("cannot write model file " + path);
-    file << out.str() << payload;
-    if (!file) throw std::runtime_error("cannot write model file " + path);
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    throw std::runtime_error("cannot write model file " + path);
-  }
-}
-
-struct ModelFile {
-  std::string path;
-  std::map<std::string, std::string> fields;
-  std::string payload;
-
-  [[noreturn]] void fail(const std::string& what) const {
-    throw std::runtime_error("model file " + path + ": " + what);
-  }
-  const std::string& field(const std::string& key) const {
-    auto it = fields.find(key);
-    if (it == fields.end()) fail("header lacks '" + key + "'");
-    return it->second;
-  }
-  double number(const std::string& key) const {
-    const std::string& text = field(key);
-    try {
-      std::size_t used = 0;
-      const double v = std::stod(text, &used);
-      if (used != text.size()) throw std::invalid_argument(text);
-      return v;
-    } catch (const std::exception&) {
-      fail("header field '" + key + "' is not a number: \"" + text + "\"");
-    }
-  }
-  int integer(const std::string& key) const {
-    const double v = number(key);
-    if (v != static_cast<int>(v)) fail("header field '" + key + "' is not an integer");
-    return static_cast<int>(v);
-  }
-  // A headerVector3 field: three finite comma-separated numbers.
-  Eigen::Vector3d vector3(const std::string& key) const {
-    std::istringstream in(field(key));
-    Eigen::Vector3d v;
-    char c1 = 0, c2 = 0;
-    in >> v.x() >> c1 >> v.y() >> c2 >> v.z();
-    if (!in || c1 != ',' || c2 != ',' || !v.allFinite()) {
-      fail("header field '" + key + "' is not three comma-separated numbers");
-    }
-    return v;
-  }
-};
-
-inline ModelFile readModelFile(const std::string& path, const std::string& expected_kind) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) throw std::runtime_error("model file " + path + ": cannot open");
-  ModelFile m;
-  m.path = path;
-  std::string line;
-  if (!std::getline(file, line) || line != "ttlab-nn-model 1") {
-    m.fail("not a ttlab model file (first line is not \"ttlab-nn-model 1\")");
-  }
-  std::size_t payload_bytes = 0;
-  std::uint64_t payload_hash = 0;
-  bool have_payload = false;
-  while (std::getline(file, line)) {
-    const auto space = line.find(' ');
-    if (space == std::string::npos) m.fail("malformed header line \"" + line + "\"");
-    const std::string key = line.substr(0, space);
-    const std::string value = line.substr(space + 1);
-    if (key == "payload") {
-      std::istringstream in(value);
-      in >> payload_bytes >> std::hex >> payload_hash;
-      if (!in) m.fail("malformed payload line \"" + line + "\"");
-      have_payload = true;
-      break;
-    }
-    m.fields[key] = value;
-  }
-  if (!have_payload) m.fail("truncated header (no payload line)");
-  const std::string& kind = m.field("kind");
-  if (kind != expected_kind) {
-    m.fail("holds a '" + kind + "' model, expected '" + expected_kind + "'");
-  }
-  m.payload.assign(std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>());
-  if (m.payload.size() != payload_bytes) {
-    m.fail("payload has " + std::to_string(m.payload.size()) + " bytes, header says " +
-           std::to_string(payload_bytes) + " (truncated or corrupt)");
-  }
-  if (fnv1a64(m.payload) != payload_hash) m.fail("payload checksum mismatch (corrupt file)");
-  return m;
+  std::ostringstream payload;
+  archive.save_to(payload);
+  return composeModelFile(kind, fields, payload.str());
 }
 
 // Copies the archived parameters into `module`, which was built from the header's config.
@@ -163,6 +39,8 @@ inline void loadParameters(const ModelFile& file, torch::nn::Module* module) {
     archive.load_from(file.payload.data(), file.payload.size());
   } catch (const c10::Error& e) {
     file.fail(std::string("cannot parse parameter archive: ") + e.what_without_backtrace());
+  } catch (const std::exception& e) {
+    file.fail(std::string("cannot parse parameter archive: ") + e.what());
   }
   torch::NoGradGuard no_grad;
   for (auto& p : module->named_parameters()) {

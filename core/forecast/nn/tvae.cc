@@ -964,7 +964,7 @@ double TvaeForecaster::negativeElbo(std::span<const SampledTrajectory> trajector
 
 const TvaeConfig& TvaeForecaster::config() const { return impl_->config; }
 
-void TvaeForecaster::save(const std::string& path) const {
+std::string TvaeForecaster::toBytes() const {
   const TvaeConfig& c = impl_->config;
   detail::HeaderFields fields = {
       {"horizon_steps", std::to_string(c.horizon_steps)},
@@ -991,20 +991,21 @@ void TvaeForecaster::save(const std::string& path) const {
       fields.emplace_back("drag_per_m", detail::headerNumber(impl_->drag.drag_per_m));
     }
   }
-  detail::writeModelFile(path, "tvae", fields, *impl_->net);
+  return detail::modelFileBytes("tvae", fields, *impl_->net);
 }
 
-TvaeForecaster TvaeForecaster::load(const std::string& path) {
-  const detail::ModelFile file = detail::readModelFile(path, "tvae");
+TvaeForecaster TvaeForecaster::fromBytes(const std::string& bytes, const std::string& source) {
+  const detail::ModelFile file = detail::parseModelFile(bytes, source, "tvae");
   auto impl = std::make_shared<Impl>();
   TvaeConfig& c = impl->config;
-  c.horizon_steps = file.integer("horizon_steps");
+  // Bounds far above any trained model's, so a corrupt header cannot ask for a huge network.
+  c.horizon_steps = file.integer("horizon_steps", 2, 100000);
   c.dt_s = file.number("dt_s");
-  c.hidden_units = file.integer("hidden_units");
-  c.hidden_layers = file.integer("hidden_layers");
-  c.latent_dim = file.integer("latent_dim");
-  c.decoder_uses_observations = file.integer("decoder_uses_observations") != 0;
-  c.linear_skip = file.integer("linear_skip") != 0;
+  c.hidden_units = file.integer("hidden_units", 1, 4096);
+  c.hidden_layers = file.integer("hidden_layers", 1, 64);
+  c.latent_dim = file.integer("latent_dim", 1, 4096);
+  c.decoder_uses_observations = file.integer("decoder_uses_observations", 0, 1) != 0;
+  c.linear_skip = file.integer("linear_skip", 0, 1) != 0;
   // Files written before the residual output existed have no "output" field: absolute.
   if (file.fields.count("output") != 0) {
     try {
@@ -1012,12 +1013,12 @@ TvaeForecaster TvaeForecaster::load(const std::string& path) {
     } catch (const std::invalid_argument& e) {
       file.fail(e.what());
     }
-    c.baseline_fit_steps = file.integer("baseline_fit_steps");
+    c.baseline_fit_steps = file.integer("baseline_fit_steps", 2, 100000);
     // Residual files written before the baseline bounce existed have no such field.
     c.baseline_bounce =
-        file.fields.count("baseline_bounce") != 0 && file.integer("baseline_bounce") != 0;
+        file.fields.count("baseline_bounce") != 0 && file.integer("baseline_bounce", 0, 1) != 0;
     c.baseline_drag =
-        file.fields.count("baseline_drag") != 0 && file.integer("baseline_drag") != 0;
+        file.fields.count("baseline_drag") != 0 && file.integer("baseline_drag", 0, 1) != 0;
   }
   try {
     checkConfig(c);

@@ -96,9 +96,10 @@ class TvaeForecaster final : public BallForecaster {
   static TvaeForecaster train(std::span<const SampledTrajectory> trajectories,
                               const TvaeConfig& config, const NnTrainOptions& options,
                               TrainReport* report = nullptr);
-  // Throws std::runtime_error naming the path for a missing, corrupt or mismatched file.
-  static TvaeForecaster load(const std::string& path);
-  void save(const std::string& path) const;
+  // A model file's bytes (format: core/forecast/nn/model_file.h) and back. fromBytes throws
+  // std::runtime_error "model file <source>: ..." for a corrupt or mismatched file.
+  static TvaeForecaster fromBytes(const std::string& bytes, const std::string& source);
+  std::string toBytes() const;
 
   std::string name() const override { return "tvae"; }
   // num_samples >= 2 (the thesis used 30).

@@ -8,6 +8,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "experiments/harness/atomic_file.h"
 #include "experiments/harness/csv.h"
 #include "tests/experiments/test_util.h"
 #include "vision/ball_classifier.h"
@@ -35,7 +36,7 @@ vision::CameraRig rig() {
 
 class VisionTriangulateCliTest : public ::testing::Test {
  protected:
-  void SetUp() override { vision::writeRigYaml(rig(), dir_ / "rig.yaml"); }
+  void SetUp() override { writeFileAtomically(dir_ / "rig.yaml", vision::rigToYaml(rig())); }
   CliRun triangulate(const std::string& obs, const std::string& extra = "") {
     testing::writeText(dir_ / "obs.csv", obs);
     return ttlab("vision triangulate --rig " + dir_ / "rig.yaml" + " --obs " + dir_ / "obs.csv" +

@@ -91,6 +91,35 @@ TEST(ConfigTest, UnknownKeysAreErrorsListingTheKnownOnes) {
             "mean, sd, probability)");
 }
 
+// Keys may themselves contain dots; an unknown one is reported from what the unread-key search
+// recorded, never looked up again as a dotted path (which found nothing and crashed).
+TEST(ConfigTest, UnknownKeysContainingDotsAreReportedWhereTheyAre) {
+  EXPECT_EQ(errorOf("experiment: interval_coverage\na.b: 5\n"),
+            "configs/x.yaml:2:1: a.b: unknown key (known here: experiment, description, seed, "
+            "trials, provenance, reference, plots, params, sweep)");
+  EXPECT_EQ(errorOf("experiment: interval_coverage\nparams:\n  mean.x: 5\n"),
+            "configs/x.yaml:3:3: params.mean.x: unknown key (known here: distribution, samples, "
+            "mean, sd, probability)");
+  EXPECT_EQ(errorOf("experiment: interval_coverage\nreference:\n  .: 1\n"),
+            "configs/x.yaml:3:3: reference..: unknown key (known here: source, match, rows, "
+            "notes)");
+  EXPECT_EQ(errorOf("experiment: interval_coverage\nplots:\n  - {file: a.png, x: s, y: m, "
+                    "t.itle: q}\n"),
+            "configs/x.yaml:3:31: plots[0].t.itle: unknown key (known here: file, x, y, series, "
+            "title, xlabel, ylabel, logx, logy, errorbars, reference, style)");
+}
+
+TEST(ConfigTreeTest, UnreadKeysCarryTheirLocationAndTheirMapsKnownKeys) {
+  const ConfigValue root = parseYaml("m:\n  used: 1\n  \"a.b\": 2\n", "t.yaml");
+  root.markRead("m");
+  root.find("m")->markRead("used");
+  const std::vector<UnreadKey> unread = root.unreadKeys();
+  ASSERT_EQ(unread.size(), 1u);
+  EXPECT_EQ(unread[0].path, "m.a.b");
+  EXPECT_EQ(unread[0].where.str(), "t.yaml:3:3");
+  EXPECT_EQ(unread[0].known, std::vector<std::string>{"used"});
+}
+
 TEST(ConfigTest, StructuralErrors) {
   const std::string unknown = errorOf("experiment: nosuch\n");
   EXPECT_EQ(unknown.rfind("configs/x.yaml:1:13: experiment: unknown experiment \"nosuch\" "

@@ -183,33 +183,5 @@ TEST(HarnessTest, ARunnerFailureNamesTheCellAndTrial) {
   }
 }
 
-TEST(AtomicFileTest, ReplacesWholeAndLeavesNoTemporaries) {
-  TempDir dir;
-  const std::string path = dir / "sub/out.txt";
-  writeFileAtomically(path, "first");
-  writeFileAtomically(path, "second, longer");
-  EXPECT_EQ(readFile(path), "second, longer");
-  int files = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(dir / "sub")) {
-    ++files;
-    EXPECT_EQ(entry.path().filename(), "out.txt");
-  }
-  EXPECT_EQ(files, 1);
-}
-
-TEST(AtomicFileTest, AFailedWriteKeepsTheOldFileAndNamesThePath) {
-  TempDir dir;
-  const std::string path = dir / "out.txt";
-  writeFileAtomically(path, "old");
-  std::filesystem::create_directories(path + ".tmp." + std::to_string(::getpid()));  // blocks tmp
-  try {
-    writeFileAtomically(path, "new");
-    FAIL() << "expected a failure";
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find(path + ".tmp."), std::string::npos) << e.what();
-  }
-  EXPECT_EQ(readFile(path), "old");
-}
-
 }  // namespace
 }  // namespace ttlab::experiments

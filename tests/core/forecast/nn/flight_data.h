@@ -2,7 +2,10 @@
 // (core/ball_physics), sampled at 180 Hz for `steps` frames, with Gaussian observation noise.
 #pragma once
 
+#include <fstream>
 #include <random>
+#include <sstream>
+#include <string>
 #include <vector>
 
 #include "core/forecast/ball_forecaster.h"
@@ -44,6 +47,20 @@ inline FlightData makeFlights(int count, int steps, double noise_m, std::uint64_
     appendFlight(s, steps, noise, rng, &d);
   }
   return d;
+}
+
+// A model's file as the lab writes and reads it (experiments/harness/atomic_file.h does it for
+// real; core itself has no file code), so the tests can corrupt bytes on disk.
+template <typename Model>
+void saveModel(const Model& model, const std::string& path) {
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << model.toBytes();
+}
+template <typename Model>
+Model loadModel(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream bytes;
+  bytes << in.rdbuf();
+  return Model::fromBytes(bytes.str(), path);
 }
 
 }  // namespace ttlab::testing

@@ -65,8 +65,8 @@ TEST(LstmForecasterTest, RecursiveErrorGrowsWithTheHorizon) {
 TEST(LstmForecasterTest, SaveLoadRoundTripGivesIdenticalForecasts) {
   const Trained& t = trained();
   const std::string path = ::testing::TempDir() + "/lstm_roundtrip.model";
-  t.model.save(path);
-  const LstmForecaster loaded = LstmForecaster::load(path);
+  testing::saveModel(t.model, path);
+  const LstmForecaster loaded = testing::loadModel<LstmForecaster>(path);
   const auto obs = t.data.noisy[125].observations(20);
   const ForecastGrid grid{t.data.noisy[125].time(20), kDt, 30};
   auto rng_a = makeRng(3, {}), rng_b = makeRng(3, {});
@@ -74,7 +74,7 @@ TEST(LstmForecasterTest, SaveLoadRoundTripGivesIdenticalForecasts) {
             loaded.forecast(obs, grid, 10, rng_b).mean_WBall_m);
   // An LSTM file is not a TVAE.
   try {
-    TvaeForecaster::load(path);
+    testing::loadModel<TvaeForecaster>(path);
     FAIL();
   } catch (const std::runtime_error& e) {
     EXPECT_THAT(e.what(), HasSubstr("holds a 'lstm' model, expected 'tvae'"));

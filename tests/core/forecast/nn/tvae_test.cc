@@ -149,8 +149,8 @@ TEST(TvaeTest, HandlesMissingObservations) {
 TEST(TvaeTest, SaveLoadRoundTripGivesIdenticalForecasts) {
   const Trained& t = trained();
   const std::string path = tempPath("tvae_roundtrip.model");
-  t.model.save(path);
-  const TvaeForecaster loaded = TvaeForecaster::load(path);
+  testing::saveModel(t.model, path);
+  const TvaeForecaster loaded = testing::loadModel<TvaeForecaster>(path);
   const auto obs = t.data.noisy[240].observations(30);
   const ForecastGrid grid{obs.back().t_s + kDt, kDt, 40};
   auto rng_a = makeRng(5, {});
@@ -178,12 +178,12 @@ void writeAll(const std::string& path, const std::string& bytes) {
 TEST(TvaeTest, CorruptOrMismatchedFilesAreClearErrors) {
   const Trained& t = trained();
   const std::string path = tempPath("tvae_corrupt.model");
-  t.model.save(path);
+  testing::saveModel(t.model, path);
   const std::string good = readAll(path);
   auto expectLoadError = [&](const std::string& bytes, const std::string& message) {
     writeAll(path, bytes);
     try {
-      TvaeForecaster::load(path);
+      testing::loadModel<TvaeForecaster>(path);
       ADD_FAILURE() << "expected a throw for " << message;
     } catch (const std::runtime_error& e) {
       EXPECT_THAT(e.what(), HasSubstr("model file " + path + ": "));
@@ -202,13 +202,11 @@ TEST(TvaeTest, CorruptOrMismatchedFilesAreClearErrors) {
   std::string wrong = good;
   wrong.replace(wrong.find("latent_dim 8"), 12, "latent_dim 9");
   expectLoadError(wrong, "parameter 'enc_out.weight' has shape [16, 64], the header's config needs [18, 64]");
+  expectLoadError("", "not a ttlab model file");
+  std::string huge = good;
+  huge.replace(huge.find("hidden_units 64"), 15, "hidden_units 1e9");
+  expectLoadError(huge, "header field 'hidden_units' is 1000000000, expected an integer in [1, 4096]");
   std::remove(path.c_str());
-  try {
-    TvaeForecaster::load(path);
-    FAIL();
-  } catch (const std::runtime_error& e) {
-    EXPECT_THAT(e.what(), HasSubstr("cannot open"));
-  }
 }
 
 TEST(TvaeTest, TrainingIsDeterministicUnderASeed) {
@@ -368,8 +366,8 @@ TEST(TvaeTest, BaselineBounceIsEstimatedFromTheTrainingFlights) {
   EXPECT_LT((fc.mean_WBall_m.back() - data.truth[5].p_WBall_m[149]).norm(), 0.20);
   // The estimate and the option survive a save and load.
   const std::string path = tempPath("tvae_bounce.model");
-  m.save(path);
-  const TvaeForecaster loaded = TvaeForecaster::load(path);
+  testing::saveModel(m, path);
+  const TvaeForecaster loaded = testing::loadModel<TvaeForecaster>(path);
   EXPECT_TRUE(loaded.config().baseline_bounce);
   EXPECT_EQ(loaded.baselineBouncePlane_m(), m.baselineBouncePlane_m());
   EXPECT_EQ(loaded.baselineBounceRestitution(), m.baselineBounceRestitution());
@@ -409,8 +407,8 @@ TEST(TvaeTest, BaselineDragIsFittedFromTheTrainingFlights) {
   EXPECT_LT(3 * drag_m, parabola_m);
   // The fit and the option survive a save and load.
   const std::string path = tempPath("tvae_drag.model");
-  m.save(path);
-  const TvaeForecaster loaded = TvaeForecaster::load(path);
+  testing::saveModel(m, path);
+  const TvaeForecaster loaded = testing::loadModel<TvaeForecaster>(path);
   EXPECT_TRUE(loaded.config().baseline_drag);
   EXPECT_EQ(loaded.baselineGravity_mps2(), m.baselineGravity_mps2());
   EXPECT_EQ(loaded.baselineDrag_per_m(), m.baselineDrag_per_m());
@@ -454,12 +452,12 @@ TEST(TvaeTest, BaselineBounceNeedsTheResidualOutputAndABounce) {
 TEST(TvaeTest, ModelFilesRecordTheOutputParameterisation) {
   const TvaeForecaster residual = untrainedResidualModel();
   const std::string path = tempPath("tvae_residual.model");
-  residual.save(path);
+  testing::saveModel(residual, path);
   const std::string text = readAll(path);
   EXPECT_THAT(text, HasSubstr("\noutput residual\n"));
   EXPECT_THAT(text, HasSubstr("\nbaseline_fit_steps 30\n"));
   EXPECT_THAT(text, HasSubstr("\nbaseline_accel_mps2 "));
-  const TvaeForecaster loaded = TvaeForecaster::load(path);
+  const TvaeForecaster loaded = testing::loadModel<TvaeForecaster>(path);
   EXPECT_EQ(loaded.config().output, TvaeOutput::kResidual);
   EXPECT_EQ(loaded.config().baseline_fit_steps, 30);
   EXPECT_EQ(loaded.baselineAcceleration_mps2(), residual.baselineAcceleration_mps2());
@@ -467,13 +465,13 @@ TEST(TvaeTest, ModelFilesRecordTheOutputParameterisation) {
   bogus.replace(bogus.find("output residual"), 15, "output resid");
   writeAll(path, bogus);
   try {
-    TvaeForecaster::load(path);
+    testing::loadModel<TvaeForecaster>(path);
     ADD_FAILURE() << "expected a throw for an unknown output";
   } catch (const std::runtime_error& e) {
     EXPECT_THAT(e.what(), HasSubstr("TVAE output \"resid\", expected absolute or residual"));
   }
   // A file from before the option (no output fields) is an absolute-output model.
-  trained().model.save(path);
+  testing::saveModel(trained().model, path);
   std::string old = readAll(path);
   for (const char* key : {"output ", "baseline_fit_steps "}) {
     const std::size_t at = old.find(std::string("\n") + key);
@@ -481,7 +479,7 @@ TEST(TvaeTest, ModelFilesRecordTheOutputParameterisation) {
     old.erase(at + 1, old.find('\n', at + 1) - at);
   }
   writeAll(path, old);
-  const TvaeForecaster old_model = TvaeForecaster::load(path);
+  const TvaeForecaster old_model = testing::loadModel<TvaeForecaster>(path);
   EXPECT_EQ(old_model.config().output, TvaeOutput::kAbsolute);
   const auto obs = trained().data.noisy[240].observations(30);
   auto rng_a = makeRng(5, {}), rng_b = makeRng(5, {});
