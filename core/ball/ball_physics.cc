@@ -49,19 +49,9 @@ BallState flightStepRk4(const BallParams& ball, const BallState& s, double dt_s)
   TTLAB_CHECK(std::isfinite(dt_s) && dt_s > 0.0, "flightStepRk4", "dt_s is ", dt_s,
               ", expected > 0");
   // Spin is constant in flight, so the ODE is p' = v, v' = a(v, w) with w fixed.
-  const Eigen::Vector3d& w = s.w_W;
-  const Eigen::Vector3d v1 = s.v_W;
-  const Eigen::Vector3d a1 = flightAcceleration(ball, v1, w);
-  const Eigen::Vector3d v2 = s.v_W + 0.5 * dt_s * a1;
-  const Eigen::Vector3d a2 = flightAcceleration(ball, v2, w);
-  const Eigen::Vector3d v3 = s.v_W + 0.5 * dt_s * a2;
-  const Eigen::Vector3d a3 = flightAcceleration(ball, v3, w);
-  const Eigen::Vector3d v4 = s.v_W + dt_s * a3;
-  const Eigen::Vector3d a4 = flightAcceleration(ball, v4, w);
-  BallState out;
-  out.p_W = s.p_W + dt_s / 6.0 * (v1 + 2.0 * v2 + 2.0 * v3 + v4);
-  out.v_W = s.v_W + dt_s / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
-  out.w_W = w;
+  BallState out = s;
+  rk4FlightStep([&](const Eigen::Vector3d& v) { return flightAcceleration(ball, v, s.w_W); }, dt_s,
+                &out.p_W, &out.v_W);
   return out;
 }
 
@@ -149,6 +139,50 @@ double findImpact(const BallParams& ball, const BallState& s, double h, Gap gap)
   return hi;
 }
 
+// The earliest contact within the step of `remaining` seconds from s to next (its RK4 end).
+struct Contact {
+  Event event = Event::kNone;
+  double tau_s = 0.0;     // time into the step (remaining if none)
+  double net_side = 1.0;  // the side of the net the ball is on: +1 (y >= 0) or -1
+};
+
+Contact earliestContact(const BallParams& ball, const TableGeometry& table,
+                        const FlightOptions& options, const BallState& s, const BallState& next,
+                        double remaining) {
+  Contact c;
+  c.tau_s = remaining;
+  if (tableGap(ball, table, s) > 0.0 && tableGap(ball, table, next) <= 0.0) {
+    const double t_hit = findImpact(ball, s, remaining, [&](const BallState& x) {
+      return tableGap(ball, table, x);
+    });
+    const BallState at = flightStepRk4(ball, s, t_hit);
+    if (table.onTable(at.p_W.x(), at.p_W.y())) {
+      c.event = Event::kTable;
+      c.tau_s = t_hit;
+    }
+  }
+  const double side = s.p_W.y() >= 0.0 ? 1.0 : -1.0;
+  c.net_side = side;
+  if (options.collide_net && netGap(ball, side, s) > 0.0 && netGap(ball, side, next) <= 0.0) {
+    const double t_hit = findImpact(ball, s, remaining, [&](const BallState& x) {
+      return netGap(ball, side, x);
+    });
+    if (t_hit < c.tau_s && netCovers(table, flightStepRk4(ball, s, t_hit))) {
+      c.event = Event::kNet;
+      c.tau_s = t_hit;
+    }
+  }
+  if (options.stop_at_floor && floorGap(ball, s) > 0.0 && floorGap(ball, next) <= 0.0) {
+    const double t_hit =
+        findImpact(ball, s, remaining, [&](const BallState& x) { return floorGap(ball, x); });
+    if (t_hit < c.tau_s || c.event == Event::kNone) {
+      c.event = Event::kFloor;
+      c.tau_s = t_hit;
+    }
+  }
+  return c;
+}
+
 }  // namespace
 
 Flight simulateBallFlight(const BallParams& ball, const TableGeometry& table,
@@ -185,36 +219,10 @@ Flight simulateBallFlight(const BallParams& ball, const TableGeometry& table,
       // A step holds at most a few contacts; the bound guards against a grazing Zeno sequence.
       for (int pass = 0; pass < 8 && remaining > 0.0; ++pass) {
         const BallState next = flightStepRk4(ball, s, remaining);
-        Event event = Event::kNone;
-        double tau = remaining;
-        if (tableGap(ball, table, s) > 0.0 && tableGap(ball, table, next) <= 0.0) {
-          const double t_hit = findImpact(ball, s, remaining, [&](const BallState& x) {
-            return tableGap(ball, table, x);
-          });
-          const BallState at = flightStepRk4(ball, s, t_hit);
-          if (table.onTable(at.p_W.x(), at.p_W.y())) {
-            event = Event::kTable;
-            tau = t_hit;
-          }
-        }
-        const double side = s.p_W.y() >= 0.0 ? 1.0 : -1.0;
-        if (options.collide_net && netGap(ball, side, s) > 0.0 && netGap(ball, side, next) <= 0.0) {
-          const double t_hit = findImpact(ball, s, remaining, [&](const BallState& x) {
-            return netGap(ball, side, x);
-          });
-          if (t_hit < tau && netCovers(table, flightStepRk4(ball, s, t_hit))) {
-            event = Event::kNet;
-            tau = t_hit;
-          }
-        }
-        if (options.stop_at_floor && floorGap(ball, s) > 0.0 && floorGap(ball, next) <= 0.0) {
-          const double t_hit =
-              findImpact(ball, s, remaining, [&](const BallState& x) { return floorGap(ball, x); });
-          if (t_hit < tau || event == Event::kNone) {
-            event = Event::kFloor;
-            tau = t_hit;
-          }
-        }
+        const Contact contact = earliestContact(ball, table, options, s, next, remaining);
+        const Event event = contact.event;
+        const double tau = contact.tau_s;
+        const double side = contact.net_side;
         if (event == Event::kNone) {
           s = next;
           remaining = 0.0;

@@ -63,6 +63,19 @@ Eigen::Vector3d flightAcceleration(const BallParams& ball, const Eigen::Vector3d
 // One classical Runge-Kutta 4 step of free flight (no contacts) of length dt_s > 0.
 BallState flightStepRk4(const BallParams& ball, const BallState& state, double dt_s);
 
+// One classical Runge-Kutta 4 step of length h_s of p' = v, v' = accel(v) (accel: m/s^2 of a
+// velocity in m/s). The integrator of flightStepRk4, shared with the flight models fitted to
+// data (core/ball/flight_fits.h) so both integrate a flight the same way.
+template <typename Accel>
+void rk4FlightStep(const Accel& accel, double h_s, Eigen::Vector3d* p_m, Eigen::Vector3d* v_mps) {
+  const Eigen::Vector3d v1 = *v_mps, a1 = accel(v1);
+  const Eigen::Vector3d v2 = v1 + 0.5 * h_s * a1, a2 = accel(v2);
+  const Eigen::Vector3d v3 = v1 + 0.5 * h_s * a2, a3 = accel(v3);
+  const Eigen::Vector3d v4 = v1 + h_s * a3, a4 = accel(v4);
+  *p_m += h_s / 6.0 * (v1 + 2.0 * v2 + 2.0 * v3 + v4);
+  *v_mps += h_s / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
+}
+
 // Bounce parameters of one surface. Defaults per surface are in tableSurface() etc.
 struct SurfaceParams {
   double restitution = 0.0;  // e in [0, 1], ratio of normal separation to approach speed

@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "core/check.h"
+#include "core/forecast/nn/early_stopping.h"
 #include "core/forecast/nn/torch_support.h"
 #include "core/random.h"
 
@@ -122,22 +123,7 @@ LstmForecaster LstmForecaster::train(std::span<const SampledTrajectory> trajecto
                                      TrainReport* report) {
   const char* where = "LstmForecaster::train";
   checkConfig(config);
-  TTLAB_CHECK(trajectories.size() >= 2, where, "got ", trajectories.size(),
-              " trajectories, expected at least 2");
-  for (std::size_t i = 0; i < trajectories.size(); ++i) {
-    TTLAB_CHECK(std::abs(trajectories[i].dt_s - config.dt_s) <= 1e-9 * config.dt_s, where,
-                "trajectory ", i, " has dt ", trajectories[i].dt_s, " s, the model ",
-                config.dt_s, " s");
-    TTLAB_CHECK(trajectories[i].size() >= 2, where, "trajectory ", i, " has ",
-                trajectories[i].size(), " steps, expected >= 2");
-  }
-  TTLAB_CHECK(options.batch_size >= 1 && options.max_epochs >= 1 && options.patience >= 1, where,
-              "batch_size, max_epochs and patience must be >= 1");
-  TTLAB_CHECK(options.learning_rate > 0 && options.lr_decay > 0 && options.lr_decay <= 1, where,
-              "learning_rate = ", options.learning_rate, ", lr_decay = ", options.lr_decay,
-              ", expected learning_rate > 0 and 0 < lr_decay <= 1");
-  TTLAB_CHECK(options.validation_fraction > 0 && options.validation_fraction < 1, where,
-              "validation_fraction = ", options.validation_fraction, ", expected in (0, 1)");
+  detail::checkTrainingInputs(trajectories, config.dt_s, options, where);
   const std::vector<SampledTrajectory> cleaned =
       detail::cleanedTrainingSet(trajectories, options.clean_outliers_m, where);
   if (!cleaned.empty()) trajectories = cleaned;
@@ -172,72 +158,37 @@ LstmForecaster LstmForecaster::train(std::span<const SampledTrajectory> trajecto
     return sum / val_idx.size();
   };
 
-  torch::optim::Adam optimizer(impl->net->parameters(),
-                               torch::optim::AdamOptions(options.learning_rate));
-  TrainReport rep;
-  rep.best_validation_loss = std::numeric_limits<double>::infinity();
-  std::vector<torch::Tensor> best = detail::snapshotParameters(*impl->net);
-  std::vector<int> order(train_set.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
-  const int batches = static_cast<int>((order.size() + options.batch_size - 1) / options.batch_size);
-  int since_best = 0;
-  for (int epoch = 1; epoch <= options.max_epochs; ++epoch) {
-    auto rng = makeRng(options.seed, {3, static_cast<std::uint64_t>(epoch)});
-    std::shuffle(order.begin(), order.end(), rng);
-    for (auto& group : optimizer.param_groups()) {
-      static_cast<torch::optim::AdamOptions&>(group.options())
-          .lr(options.learning_rate * std::pow(options.lr_decay, epoch - 1));
-    }
-    double train_sum = 0;
-    for (int bi = 0; bi < batches; ++bi) {
-      const std::size_t s = static_cast<std::size_t>(bi) * options.batch_size;
-      const std::size_t e = std::min(order.size(), s + options.batch_size);
-      Batch b = impl->makeBatch(train_set, std::span<const int>(order).subspan(s, e - s), rng);
-      optimizer.zero_grad();
-      torch::Tensor per_example = impl->loss(b);
-      per_example.mean().backward();
-      // LSTMs on long sequences need clipped gradients to train stably.
-      torch::nn::utils::clip_grad_norm_(impl->net->parameters(), 10.0);
-      optimizer.step();
-      train_sum += per_example.sum().item<double>();
-      if (options.on_batch) options.on_batch(epoch, bi + 1, batches);
-    }
-    EpochReport er;
-    er.epoch = epoch;
-    er.train_loss = train_sum / order.size();
-    er.validation_loss = validate();
-    er.improved = er.validation_loss < rep.best_validation_loss;
-    er.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-    if (er.improved) {
-      rep.best_validation_loss = er.validation_loss;
-      rep.best_epoch = epoch;
-      best = detail::snapshotParameters(*impl->net);
-      since_best = 0;
-    } else {
-      ++since_best;
-    }
-    rep.epochs.push_back(er);
-    if (options.on_epoch) options.on_epoch(er);
-    if (since_best >= options.patience) {
-      rep.stopped_early = epoch < options.max_epochs;
-      break;
-    }
-  }
-  detail::restoreParameters(best, impl->net.get());
-  impl->net->eval();
-  rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  detail::EarlyStoppingTask task;
+  task.train_size = static_cast<int>(train_set.size());
+  task.batch_loss = [&](std::span<const int> indices, std::mt19937_64& rng) {
+    return impl->loss(impl->makeBatch(train_set, indices, rng));
+  };
+  task.validation_loss = validate;
+  // LSTMs on long sequences need clipped gradients to train stably.
+  task.before_step = [&] { torch::nn::utils::clip_grad_norm_(impl->net->parameters(), 10.0); };
+  const TrainReport rep = detail::trainWithEarlyStopping(impl->net.get(), options, task, t_start);
   if (report != nullptr) *report = rep;
   return LstmForecaster(impl);
 }
 
-BallForecast LstmForecaster::forecast(std::span<const BallObservation> observations,
-                                      const ForecastGrid& grid, int num_samples,
-                                      std::mt19937_64& rng) const {
-  const char* where = "LstmForecaster::forecast";
-  TTLAB_CHECK(num_samples >= 2, where, "num_samples = ", num_samples, ", expected >= 2");
-  const double dt = impl_->config.dt_s;
-  TTLAB_CHECK(std::abs(grid.dt_s - dt) <= 1e-9 * dt, where, "grid dt ", grid.dt_s,
-              " s, the model's is ", dt, " s");
+namespace {
+
+// The grid step of t_s from `origin_s`; std::invalid_argument naming `what` off the grid or before
+// the origin.
+int lstmStep(double t_s, double origin_s, double dt_s, const char* what) {
+  const double steps = (t_s - origin_s) / dt_s;
+  const int k = static_cast<int>(std::lround(steps));
+  TTLAB_CHECK(std::abs(steps - k) < 0.25 && k >= 0, "LstmForecaster::forecast", what, " time ",
+              t_s, " s is not on the model's grid at or after the first valid observation (",
+              origin_s, " s, dt ", dt_s, " s)");
+  return k;
+}
+
+// Normalised observed inputs per step from the first valid observation (NaN = none at a step);
+// *origin_s = that observation's time.
+std::vector<Eigen::Vector3d> observedInputs(std::span<const BallObservation> observations,
+                                            double dt_s, const Normalizer& norm,
+                                            double* origin_s) {
   int first = -1;
   for (std::size_t i = 0; i < observations.size(); ++i) {
     if (observations[i].valid()) {
@@ -245,49 +196,37 @@ BallForecast LstmForecaster::forecast(std::span<const BallObservation> observati
       break;
     }
   }
-  TTLAB_CHECK(first >= 0, where, "no valid observation to start from");
-  const double origin = observations[first].t_s;
-  auto stepOf = [&](double t_s, const char* what) {
-    const double steps = (t_s - origin) / dt;
-    const int k = static_cast<int>(std::lround(steps));
-    TTLAB_CHECK(std::abs(steps - k) < 0.25 && k >= 0, where, what, " time ", t_s,
-                " s is not on the model's grid at or after the first valid observation (",
-                origin, " s, dt ", dt, " s)");
-    return k;
-  };
-  // Observed inputs per step from the first valid observation.
+  TTLAB_CHECK(first >= 0, "LstmForecaster::forecast", "no valid observation to start from");
+  *origin_s = observations[first].t_s;
   std::vector<Eigen::Vector3d> observed;
   for (std::size_t i = first; i < observations.size(); ++i) {
     if (!observations[i].valid()) continue;
-    const int k = stepOf(observations[i].t_s, "observation");
+    const int k = lstmStep(observations[i].t_s, *origin_s, dt_s, "observation");
     if (k >= static_cast<int>(observed.size())) {
       observed.resize(k + 1, Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN()));
     }
-    observed[k] = impl_->norm.toNet(observations[i].p_WBall_m);
+    observed[k] = norm.toNet(observations[i].p_WBall_m);
   }
-  std::vector<int> steps(grid.num_steps);
-  int last_step = 0;
-  for (int j = 0; j < grid.num_steps; ++j) {
-    steps[j] = stepOf(grid.time(j), "grid");
-    last_step = std::max(last_step, steps[j]);
-  }
+  return observed;
+}
 
-  c10::InferenceMode inference;
-  const int S = num_samples;
-  // values[k]: the samples' positions at step k ([S, 3], normalised): the observation at step 0,
-  // afterwards each step's prediction from the step before.
+// values[k]: the S samples' positions at step k ([S, 3], normalised): the observation at step 0,
+// afterwards each step's prediction from the step before, fed the observation where there is
+// one and the sample's own prediction otherwise.
+std::vector<std::vector<float>> rollOut(LstmNet& net, const LstmConfig& config,
+                                        const std::vector<Eigen::Vector3d>& observed,
+                                        int last_step, int S, std::mt19937_64& rng) {
   std::vector<std::vector<float>> values(last_step + 1, std::vector<float>(3 * S));
   for (int s = 0; s < S; ++s) {
     for (int d = 0; d < 3; ++d) values[0][3 * s + d] = static_cast<float>(observed[0][d]);
   }
   torch::Tensor input = torch::empty({S, 1, 3});
   std::tuple<torch::Tensor, torch::Tensor> state = {
-      torch::zeros({impl_->config.layers, S, impl_->config.hidden_units}),
-      torch::zeros({impl_->config.layers, S, impl_->config.hidden_units})};
+      torch::zeros({config.layers, S, config.hidden_units}),
+      torch::zeros({config.layers, S, config.hidden_units})};
   std::normal_distribution<float> normal(0.0f, 1.0f);
   const int observed_steps = static_cast<int>(observed.size());
   for (int k = 0; k < last_step; ++k) {
-    // Input at step k: the observation if there is one, otherwise the sample's own prediction.
     float* in = input.data_ptr<float>();
     const bool have_obs = k < observed_steps && observed[k].allFinite();
     for (int s = 0; s < S; ++s) {
@@ -295,9 +234,9 @@ BallForecast LstmForecaster::forecast(std::span<const BallObservation> observati
         in[3 * s + d] = have_obs ? static_cast<float>(observed[k][d]) : values[k][3 * s + d];
       }
     }
-    auto [h, new_state] = impl_->net->lstm->forward(input, state);
+    auto [h, new_state] = net.lstm->forward(input, state);
     state = new_state;
-    torch::Tensor out = impl_->net->head->forward(h.view({S, -1})).contiguous();
+    torch::Tensor out = net.head->forward(h.view({S, -1})).contiguous();
     const float* o = out.data_ptr<float>();
     for (int s = 0; s < S; ++s) {
       for (int d = 0; d < 3; ++d) {
@@ -307,7 +246,33 @@ BallForecast LstmForecaster::forecast(std::span<const BallObservation> observati
       }
     }
   }
+  return values;
+}
 
+}  // namespace
+
+BallForecast LstmForecaster::forecast(std::span<const BallObservation> observations,
+                                      const ForecastGrid& grid, int num_samples,
+                                      std::mt19937_64& rng) const {
+  const char* where = "LstmForecaster::forecast";
+  TTLAB_CHECK(num_samples >= 2, where, "num_samples = ", num_samples, ", expected >= 2");
+  const double dt = impl_->config.dt_s;
+  TTLAB_CHECK(std::abs(grid.dt_s - dt) <= 1e-9 * dt, where, "grid dt ", grid.dt_s,
+              " s, the model's is ", dt, " s");
+  double origin = 0.0;
+  const std::vector<Eigen::Vector3d> observed =
+      observedInputs(observations, dt, impl_->norm, &origin);
+  std::vector<int> steps(grid.num_steps);
+  int last_step = 0;
+  for (int j = 0; j < grid.num_steps; ++j) {
+    steps[j] = lstmStep(grid.time(j), origin, dt, "grid");
+    last_step = std::max(last_step, steps[j]);
+  }
+
+  c10::InferenceMode inference;
+  const int S = num_samples;
+  const std::vector<std::vector<float>> values =
+      rollOut(*impl_->net, impl_->config, observed, last_step, S, rng);
   BallForecast f;
   f.t_s.resize(grid.num_steps);
   f.samples_WBall_m.assign(S, std::vector<Eigen::Vector3d>(grid.num_steps));

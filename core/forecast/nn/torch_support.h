@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "core/forecast/ball_forecaster.h"
+#include "core/forecast/position_scaling.h"
 #include "core/check.h"
 #include "core/ball/trajectory_cleaning.h"
 
@@ -182,19 +183,11 @@ inline void loadParameters(const ModelFile& file, torch::nn::Module* module) {
   }
 }
 
-// Per-axis affine map between metres and the networks' normalised units.
-struct Normalizer {
-  Eigen::Vector3d offset_m = Eigen::Vector3d::Zero();
-  Eigen::Vector3d scale_m = Eigen::Vector3d::Ones();
+// The networks' PositionScaling fitted to the training data (mean and standard deviation per
+// axis), with the data's bounding box.
+struct Normalizer : PositionScaling {
   Eigen::Vector3d lo = -Eigen::Vector3d::Ones();  // bounding box of the data, normalised
   Eigen::Vector3d hi = Eigen::Vector3d::Ones();
-
-  Eigen::Vector3d toNet(const Eigen::Vector3d& p_m) const {
-    return (p_m - offset_m).cwiseQuotient(scale_m);
-  }
-  Eigen::Vector3d toMetres(const Eigen::Vector3d& u) const {
-    return u.cwiseProduct(scale_m) + offset_m;
-  }
 
   static Normalizer fit(std::span<const SampledTrajectory> data) {
     Eigen::Vector3d sum = Eigen::Vector3d::Zero(), sum2 = Eigen::Vector3d::Zero();
