@@ -211,6 +211,18 @@ int runSlurm(const SlurmArgs& a) {
   } else if (!fs::exists(a.config)) {
     throw std::runtime_error("cannot read " + a.config);
   }
+  // Shards of another split would make the merge refuse the folder after the jobs ran.
+  const std::string suffix = "-of-" + std::to_string(a.shards);
+  if (fs::is_directory(a.out + "/shards")) {
+    for (const auto& entry : fs::directory_iterator(a.out + "/shards")) {
+      const std::string name = entry.path().filename().string();
+      if (name.size() < suffix.size() || name.substr(name.size() - suffix.size()) != suffix) {
+        throw ConfigError(Location{"--shards", 0, 0}, "",
+                          a.out + "/shards/" + name + " is of another split than --shards " +
+                              std::to_string(a.shards) + "; remove it or choose another --out");
+      }
+    }
+  }
   const std::string ttlab = a.ttlab.empty() ? selfPath() : a.ttlab;
   const std::string dir = a.out + "/slurm";
   const std::string logs = fs::absolute(dir + "/logs").lexically_normal().string();
@@ -242,7 +254,8 @@ TTLAB_REGISTER_SUBCOMMAND(
       app.add_option("--cpus-per-task", a->cpus_per_task, "CPUs per shard (its --jobs)")
           ->check(CLI::Range(1, 1024));
       app.add_option("--mem", a->mem, "sbatch --mem, per shard (e.g. 4G)");
-      app.add_option("--sbatch-arg", a->sbatch_args, "Extra sbatch option (repeatable)")
+      app.add_option("--sbatch-arg", a->sbatch_args,
+                     "Extra sbatch option, as --sbatch-arg=--qos=long (repeatable)")
           ->type_name("ARG")
           ->allow_extra_args(false);
       app.add_option("--ttlab", a->ttlab,

@@ -83,19 +83,23 @@ void killAndResume(const std::string& run, std::uint64_t seed) {
   const std::chrono::duration<double> full = std::chrono::steady_clock::now() - t0;
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> moment(0.05, 1.0);
-  int kills = 0, attempts = 0;
+  int kills = 0, attempts = 0, kills_jobs2 = 0;
   while (kills < killPoints() && attempts++ < 4 * killPoints()) {
-    const std::string jobs = attempts % 2 == 0 ? " --jobs 2" : " --jobs 1";
-    const pid_t pid = start(run + " --out " + (dir / "killed") + jobs + " --resume");
+    const bool two = attempts % 2 == 0;
+    const pid_t pid =
+        start(run + " --out " + (dir / "killed") + (two ? " --jobs 2" : " --jobs 1") + " --resume");
     // The run resumes finished cells, so the moments shrink with the remaining work.
     if (!killAfter(pid, moment(rng) * full)) {
       ++kills;
+      kills_jobs2 += two;
     } else {
       fs::remove(dir / "killed/results.csv");  // it finished: start over to kill again
       fs::remove_all(dir / "killed/cells");
     }
   }
   EXPECT_EQ(kills, killPoints());
+  std::printf("%d SIGKILLs (%d with --jobs 2) in %d attempts; full run %.1f s\n", kills,
+              kills_jobs2, attempts, full.count());
   const auto r = runTtlab(run + " --out " + (dir / "killed") + " --jobs 2 --resume -q");
   ASSERT_EQ(r.code, 0) << r.output;
   for (const char* f : {"results.csv", "trials.csv", "summary.json", "REPORT.md"}) {

@@ -102,6 +102,14 @@ TEST(SlurmCli, DryRunPrintsTheArrayAndMergeScripts) {
   const auto bad = runTtlab("slurm " + kTable31 + " --set params.noise_px=-1 --out " +
                             (dir / "run") + " --shards 4 --dry-run");
   EXPECT_EQ(bad.code, 2) << bad.output;
+  // So is a folder holding shards of another split, which the merge job would refuse.
+  fs::create_directories(dir / "old/shards/0-of-3");
+  const auto other =
+      runTtlab("slurm " + kTable31 + " --out " + (dir / "old") + " --shards 4 --dry-run");
+  EXPECT_EQ(other.code, 2) << other.output;
+  EXPECT_NE(other.output.find(dir / "old/shards/0-of-3 is of another split than --shards 4"),
+            std::string::npos)
+      << other.output;
 }
 
 }  // namespace
