@@ -122,6 +122,11 @@ case "$cmd" in
     [ -d "$state" ] || exit 0
     # The watchdog itself calls stop: it must not kill itself first.
     if [ -s "$state/watchdog.pid" ] && [ "$(cat "$state/watchdog.pid")" = "$PPID" ]; then rm -f "$state/watchdog.pid"; fi
+    # Jobs still running on this cluster (a test that failed midway) end with it.
+    if [ -e "$state/slurm.conf" ] && [ -s "$state/slurmctld.pid" ]; then
+      SLURM_CONF="$state/slurm.conf" timeout 10 scancel --quiet --user="$(id -un)" 2>/dev/null || true
+      sleep 1
+    fi
     stop_daemons
     rm -rf "$state"
     ;;
