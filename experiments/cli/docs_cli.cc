@@ -33,8 +33,7 @@ int runDocs(const DocsArgs& args) {
     }
   }
   std::printf("%zu blocks (%d waiting for their result files), %zu files %s\n", run.blocks.size(),
-              placeholders, run.changed_files.size(),
-              args.check ? "out of date" : "rewritten");
+              placeholders, run.changed_files.size(), args.check ? "out of date" : "rewritten");
   if (args.check && !run.changed_files.empty()) {
     std::printf("run `ttlab docs --root %s` to regenerate them\n", args.root.c_str());
     return 1;

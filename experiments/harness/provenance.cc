@@ -63,9 +63,7 @@ std::string utcNow() {
 std::string runCommandLine(const RunOptions& options) {
   // Appended piece by piece: GCC 12 warns falsely (-Wrestrict) on `out += " x" + f()`.
   std::string out = "ttlab run";
-  auto arg = [&out](const char* flag, const std::string& value) {
-    out.append(flag).append(value);
-  };
+  auto arg = [&out](const char* flag, const std::string& value) { out.append(flag).append(value); };
   if (!options.config_text) arg(" ", shellQuote(options.config_path));
   for (const std::string& assignment : options.overrides) arg(" --set ", shellQuote(assignment));
   if (options.seed) arg(" --seed ", std::to_string(*options.seed));
@@ -157,8 +155,8 @@ RunSummary runRecordingProvenance(const RunOptions& options) {
   p.cpu_s = processCpuSeconds() - cpu_start;
   p.command = runCommandLine(options);
   p.config = options.config_path;
-  p.config_hash = contentHash(options.config_text ? *options.config_text
-                                                  : readFile(options.config_path));
+  p.config_hash =
+      contentHash(options.config_text ? *options.config_text : readFile(options.config_path));
   // The harness has resolved experiment, seed and trials; summary.json holds them.
   const nlohmann::json run = nlohmann::json::parse(readFile(summary.out_dir + "/summary.json"));
   p.experiment = run.at("experiment").get<std::string>();

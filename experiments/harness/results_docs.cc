@@ -43,7 +43,8 @@ std::vector<std::string> split(const std::string& s, char sep) {
 bool sameText(const std::string& a, const std::string& b) {
   double x = 0.0;
   double y = 0.0;
-  if (parseNumber(a, &x) && parseNumber(b, &y)) return std::fabs(x - y) <= 1e-12 * (1.0 + std::fabs(x));
+  if (parseNumber(a, &x) && parseNumber(b, &y))
+    return std::fabs(x - y) <= 1e-12 * (1.0 + std::fabs(x));
   return a == b;
 }
 
@@ -70,10 +71,12 @@ Spec parseSpec(const std::string& spec, const std::string& where) {
   std::istringstream in(spec);
   in >> out.name;
   if (out.name.empty() || out.name.find("..") != std::string::npos ||
-      out.name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_./-") !=
+      out.name.find_first_not_of(
+          "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_./-") !=
           std::string::npos) {
-    throw ConfigError(at, "results", "expected a result name (letters, digits, _ . / -), got \"" +
-                                         out.name + "\"");
+    throw ConfigError(
+        at, "results",
+        "expected a result name (letters, digits, _ . / -), got \"" + out.name + "\"");
   }
   for (std::string word; in >> word;) {
     const std::size_t eq = word.find('=');
@@ -90,9 +93,9 @@ void allowOptions(const Spec& spec, const std::set<std::string>& known, const st
     if (known.count(key)) continue;
     std::string list;
     for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
-    throw ConfigError(Location{where, 0, 0}, "results:" + spec.name,
-                      "unknown option \"" + key + "\" (known here: " +
-                          (list.empty() ? "none" : list) + ")");
+    throw ConfigError(
+        Location{where, 0, 0}, "results:" + spec.name,
+        "unknown option \"" + key + "\" (known here: " + (list.empty() ? "none" : list) + ")");
   }
 }
 
@@ -258,7 +261,7 @@ std::string placeholder(const std::string& root, const std::string& name,
   std::string cfg = config;
   if (cfg.empty()) {
     cfg = fs::exists(fs::path(root) / "configs" / (name + ".yaml")) ? "configs/" + name + ".yaml"
-                                                                     : "CONFIG";
+                                                                    : "CONFIG";
   }
   return "_Not recorded yet: `ttlab run " + cfg + " --out " + kResultsDir + "/" + name +
          "`, then `ttlab docs`._\n";
@@ -279,11 +282,11 @@ std::string renderResult(const std::string& root, const std::string& doc_file, c
   const std::vector<int> shown =
       selectColumns(table, columns == spec.options.end() ? "" : columns->second, where);
   const auto where_opt = spec.options.find("where");
-  const auto rows = selectRows(
-      table,
-      where_opt == spec.options.end() ? std::vector<std::pair<std::string, std::string>>{}
-                                      : parsePairs(where_opt->second, "where", where),
-      where);
+  const auto rows = selectRows(table,
+                               where_opt == spec.options.end()
+                                   ? std::vector<std::pair<std::string, std::string>>{}
+                                   : parsePairs(where_opt->second, "where", where),
+                               where);
   std::vector<std::string> header;
   for (int c : shown) header.push_back(table.header[static_cast<std::size_t>(c)]);
   std::vector<std::vector<std::string>> cells;
@@ -323,10 +326,23 @@ struct BenchRuns {
 };
 
 bool isCounter(const std::string& key) {
-  static const std::set<std::string> kStandard = {
-      "name", "family_index", "per_family_instance_index", "run_name", "run_type", "repetitions",
-      "repetition_index", "threads", "iterations", "real_time", "cpu_time", "time_unit",
-      "aggregate_name", "aggregate_unit", "error_occurred", "error_message", "label"};
+  static const std::set<std::string> kStandard = {"name",
+                                                  "family_index",
+                                                  "per_family_instance_index",
+                                                  "run_name",
+                                                  "run_type",
+                                                  "repetitions",
+                                                  "repetition_index",
+                                                  "threads",
+                                                  "iterations",
+                                                  "real_time",
+                                                  "cpu_time",
+                                                  "time_unit",
+                                                  "aggregate_name",
+                                                  "aggregate_unit",
+                                                  "error_occurred",
+                                                  "error_message",
+                                                  "label"};
   return kStandard.count(key) == 0;
 }
 
@@ -345,7 +361,8 @@ std::vector<std::pair<std::string, BenchRuns>> benchRuns(const nlohmann::json& j
     it->second.real.push_back(b.at("real_time").get<double>());
     it->second.cpu.push_back(b.at("cpu_time").get<double>());
     for (const auto& [key, value] : b.items()) {
-      if (isCounter(key) && value.is_number()) it->second.counters[key].push_back(value.get<double>());
+      if (isCounter(key) && value.is_number())
+        it->second.counters[key].push_back(value.get<double>());
     }
   }
   return out;
@@ -356,10 +373,10 @@ std::string benchContextLine(const nlohmann::json& context, std::size_t repetiti
     if (!context.contains(key)) return std::string("unknown");
     return context[key].is_string() ? context[key].get<std::string>() : context[key].dump();
   };
-  return "Medians of " + std::to_string(repetitions) + " repetitions; made by `" +
-         text("command") + "` at commit `" + shortCommit(text("git_commit")) + "` on " +
-         text("host_name") + " (" + text("cpu_model") + ", " + text("num_cpus") + " CPUs), " +
-         text("date").substr(0, 10) + ".";
+  return "Medians of " + std::to_string(repetitions) + " repetitions; made by `" + text("command") +
+         "` at commit `" + shortCommit(text("git_commit")) + "` on " + text("host_name") + " (" +
+         text("cpu_model") + ", " + text("num_cpus") + " CPUs), " + text("date").substr(0, 10) +
+         ".";
 }
 
 std::string renderBench(const std::string& root, const std::string& doc_file, const Spec& spec,
@@ -384,7 +401,8 @@ std::string renderBench(const std::string& root, const std::string& doc_file, co
   std::vector<std::string> counters;
   for (const auto& [name, r] : runs) {
     for (const auto& [key, values] : r.counters) {
-      if (std::find(counters.begin(), counters.end(), key) == counters.end()) counters.push_back(key);
+      if (std::find(counters.begin(), counters.end(), key) == counters.end())
+        counters.push_back(key);
     }
   }
   std::vector<std::string> header = {"benchmark", "real time", "CPU time", "CPU time range"};
@@ -394,11 +412,11 @@ std::string renderBench(const std::string& root, const std::string& doc_file, co
   for (const auto& [name, r] : runs) {
     repetitions = std::max(repetitions, r.cpu.size());
     const auto [lo, hi] = std::minmax_element(r.cpu.begin(), r.cpu.end());
-    std::vector<std::string> row = {std::string("`").append(name).append("`"),
-                                    number4(median(r.real)).append(" ").append(r.unit),
-                                    number4(median(r.cpu)).append(" ").append(r.unit),
-                                    std::string("[").append(number4(*lo)).append(", ").append(
-                                        number4(*hi)).append("]")};
+    std::vector<std::string> row = {
+        std::string("`").append(name).append("`"),
+        number4(median(r.real)).append(" ").append(r.unit),
+        number4(median(r.cpu)).append(" ").append(r.unit),
+        std::string("[").append(number4(*lo)).append(", ").append(number4(*hi)).append("]")};
     for (const std::string& c : counters) {
       const auto it = r.counters.find(c);
       row.push_back(it == r.counters.end() ? "" : number4(median(it->second)));
@@ -406,8 +424,8 @@ std::string renderBench(const std::string& root, const std::string& doc_file, co
     rows.push_back(std::move(row));
   }
   return markdownTable(header, rows) + "\n" +
-         benchContextLine(j.value("context", nlohmann::json::object()), repetitions) +
-         " Raw: [" + file + "](" + relativeLink(doc_file, file) + ").\n";
+         benchContextLine(j.value("context", nlohmann::json::object()), repetitions) + " Raw: [" +
+         file + "](" + relativeLink(doc_file, file) + ").\n";
 }
 
 // One row of headline.yaml.
@@ -541,9 +559,10 @@ std::string regenerateDocs(const std::string& root, const std::string& doc_file,
       if (t.size() < std::string(kOpen).size() + 3 || t.substr(t.size() - 3) != "-->") {
         throw ConfigError(Location{where, 0, 0}, "results", "expected \"<!-- results:NAME -->\"");
       }
-      found.push_back({doc_file, line_no, trim(t.substr(std::string(kOpen).size(),
-                                                        t.size() - 3 - std::string(kOpen).size())),
-                       false, false});
+      found.push_back(
+          {doc_file, line_no,
+           trim(t.substr(std::string(kOpen).size(), t.size() - 3 - std::string(kOpen).size())),
+           false, false});
       open = &found.back();
       old_body.clear();
       out += line + "\n";
@@ -552,8 +571,8 @@ std::string regenerateDocs(const std::string& root, const std::string& doc_file,
         throw ConfigError(Location{where, 0, 0}, "results", "closing marker without a block");
       }
       const std::string open_where = doc_file + ":" + std::to_string(open->line) + ":1";
-      const std::string body = renderDocsBlock(root, doc_file, open->spec, open_where,
-                                               &open->placeholder);
+      const std::string body =
+          renderDocsBlock(root, doc_file, open->spec, open_where, &open->placeholder);
       open->stale = body != old_body;
       out += body + line + "\n";
       open = nullptr;
@@ -564,8 +583,8 @@ std::string regenerateDocs(const std::string& root, const std::string& doc_file,
     }
   }
   if (open != nullptr) {
-    throw ConfigError(Location{doc_file + ":" + std::to_string(open->line) + ":1", 0, 0},
-                      "results", std::string("block never closed (expected ") + kClose + ")");
+    throw ConfigError(Location{doc_file + ":" + std::to_string(open->line) + ":1", 0, 0}, "results",
+                      std::string("block never closed (expected ") + kClose + ")");
   }
   if (!text.empty() && text.back() != '\n' && !out.empty()) out.pop_back();
   blocks->insert(blocks->end(), found.begin(), found.end());
@@ -603,7 +622,8 @@ DocsRun updateDocs(const std::string& root, bool check_only) {
     if (updated == text) continue;
     // A block can only be stale if the text changed; the whole file is rewritten at once.
     bool any_stale = false;
-    for (std::size_t b = first; b < run.blocks.size(); ++b) any_stale = any_stale || run.blocks[b].stale;
+    for (std::size_t b = first; b < run.blocks.size(); ++b)
+      any_stale = any_stale || run.blocks[b].stale;
     if (!any_stale) continue;
     run.changed_files.push_back(file);
     if (!check_only) writeFileAtomically(path, updated);

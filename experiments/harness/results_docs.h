@@ -31,9 +31,9 @@
 namespace ttlab::experiments {
 
 struct DocsBlock {
-  std::string file;  // relative to the root
-  int line = 0;      // 1-based line of the opening marker
-  std::string spec;  // "table_3_1 columns=a,b"
+  std::string file;          // relative to the root
+  int line = 0;              // 1-based line of the opening marker
+  std::string spec;          // "table_3_1 columns=a,b"
   bool placeholder = false;  // its result files do not exist yet
   bool stale = false;        // the file's text differs from the generated text
 };

@@ -1,6 +1,8 @@
 // Tests for experiments/harness/results_docs.h and experiments/harness/provenance.h: result
 // blocks, benchmark and headline tables generated from result files, --check, provenance.json, and
 // that the repository's own docs are up to date with its committed results.
+#include "experiments/harness/results_docs.h"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -10,7 +12,6 @@
 #include "experiments/harness/config_tree.h"
 #include "experiments/harness/harness.h"
 #include "experiments/harness/provenance.h"
-#include "experiments/harness/results_docs.h"
 #include "tests/experiments/test_util.h"
 
 namespace ttlab::experiments {
@@ -106,11 +107,26 @@ TEST(ProvenanceTest, IsWrittenBesideTheResultsAndKeptOutOfThem) {
   EXPECT_EQ(slurp(dir / "plain/summary.json"), slurp(with + "/summary.json"));
 }
 
+TEST(ProvenanceTest, TtlabRunWritesItWithTheCommandThatReproducesTheRun) {
+  TempDir dir;
+  const std::string root = makeRoot(dir, false);
+  const std::string out = dir / "run";
+  const auto run = testing::runTtlab(
+      "run " + root + "/configs/cov.yaml --set trials=20 --seed 3 --quiet --out " + out);
+  ASSERT_EQ(run.code, 0) << run.output;
+  const Provenance p = readProvenance(out + "/provenance.json");
+  EXPECT_EQ(p.command,
+            "ttlab run " + root + "/configs/cov.yaml --set trials=20 --seed 3 --out " + out);
+  EXPECT_EQ(p.seed, 3u);
+  EXPECT_EQ(p.trials_per_cell, 20);
+}
+
 TEST(ResultsDocsTest, ResultBlockShowsChosenColumnsAndRowsWithThesisAndProvenance) {
   TempDir dir;
   const std::string root = makeRoot(dir);
   const std::string text =
-      "# Folder\n<!-- results:cov columns=distribution,samples,covered where=distribution:normal -->\n"
+      "# Folder\n<!-- results:cov columns=distribution,samples,covered where=distribution:normal "
+      "-->\n"
       "old text\n<!-- /results -->\ntail\n";
   std::vector<DocsBlock> blocks;
   const std::string out = regenerateDocs(root, "vision/README.md", text, &blocks);
@@ -211,9 +227,11 @@ TEST(ResultsDocsTest, MalformedBlocksAreErrorsNamingFileLineAndKey) {
             "where)");
   EXPECT_EQ(message("<!-- results:cov -->\n"),
             "README.md:1:1: results: block never closed (expected <!-- /results -->)");
-  EXPECT_EQ(message("<!-- /results -->\n"), "README.md:1:1: results: closing marker without a block");
-  EXPECT_EQ(message("<!-- results:../x -->\n<!-- /results -->\n"),
-            "README.md:1:1: results: expected a result name (letters, digits, _ . / -), got \"../x\"");
+  EXPECT_EQ(message("<!-- /results -->\n"),
+            "README.md:1:1: results: closing marker without a block");
+  EXPECT_EQ(
+      message("<!-- results:../x -->\n<!-- /results -->\n"),
+      "README.md:1:1: results: expected a result name (letters, digits, _ . / -), got \"../x\"");
   EXPECT_EQ(message("<!-- results:cov columns=covered,nope -->\n<!-- /results -->\n"),
             "README.md:1:1: columns: no column \"nope\" (columns: distribution, samples, trials, "
             "covered, thesis covered, interval_width, abs_error)");
@@ -277,8 +295,8 @@ TEST(ResultsDocsTest, HeadlineRowsTakeOursFromTheReportAndTheThesisFromTheConfig
   const std::size_t start = at + std::string("| normal | 5 | 40 | ").size();
   const std::string ours = report.substr(start, report.find(" |", start) - start);
   EXPECT_NE(ours.find(" ["), std::string::npos) << ours;
-  EXPECT_EQ(rows[2], "| Coverage, n = 5 | 0.95 | " + ours +
-                         " | [cov](experiments/results/cov/REPORT.md) |");
+  EXPECT_EQ(rows[2],
+            "| Coverage, n = 5 | 0.95 | " + ours + " | [cov](experiments/results/cov/REPORT.md) |");
   EXPECT_EQ(rows[3], "| Not run yet | 0.95 | not recorded yet | — |");
 
   writeText(dir / "experiments/results/headline.yaml",
@@ -296,7 +314,8 @@ TEST(ResultsDocsTest, HeadlineRowsTakeOursFromTheReportAndTheThesisFromTheConfig
 // The repository's docs match its committed results: a result table typed or edited by hand, or
 // a result folder changed without `ttlab docs`, fails here.
 TEST(ResultsDocsTest, RepositoryDocsAreUpToDate) {
-  const auto result = testing::runTtlab(std::string("docs --check --root ") + TTLAB_TEST_SOURCE_DIR);
+  const auto result =
+      testing::runTtlab(std::string("docs --check --root ") + TTLAB_TEST_SOURCE_DIR);
   EXPECT_EQ(result.code, 0) << result.output;
 }
 
