@@ -47,6 +47,12 @@ struct Observation {
   double v_px = 0.0;
 };
 
+// The play volume of the ttlab world (m, world frame of models/README.md): above the table top
+// (z = 0.76 m), over the 2.74 m x 1.525 m table plus margins for the robots' reach. The robust
+// consensus's gate in the vision experiments.
+inline const Eigen::AlignedBox3d kTablePlayVolume_W{Eigen::Vector3d(-1.0, -2.4, 0.76),
+                                                    Eigen::Vector3d(1.0, 2.4, 2.0)};
+
 struct ConsensusOptions {
   ConsensusMethod method = ConsensusMethod::kAlg7;
   double epsilon_px = 4.0;  // support threshold on reprojection error

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "core/check.h"
+#include "core/order_statistics.h"
 
 namespace ttlab {
 namespace {
@@ -46,11 +47,6 @@ bool fitLine(const std::vector<double>& t, const std::vector<Eigen::Vector3d>& p
     if ((p[i] - *c0 - t[i] * *c1 - 0.5 * t[i] * t[i] * a).norm() >= max_residual_m) return false;
   }
   return true;
-}
-
-double median(std::vector<double>& v) {
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
 }
 
 // Calls visit(v, a) with the velocity (at the middle) and the acceleration of the least-squares
@@ -125,8 +121,7 @@ DragFlightModel fitDragFlightModel(std::span<const SampledTrajectory> data, cons
     for (std::size_t i = 0; i < blocks.size(); ++i) {
       misfit[i] = (blocks[i].second - m.accel(blocks[i].first)).norm();
     }
-    std::vector<double> sorted = misfit;
-    max_misfit = 3.0 * median(sorted);
+    max_misfit = 3.0 * median(misfit);
   }
   return m;
 }

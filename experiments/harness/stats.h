@@ -7,6 +7,8 @@
 #include <utility>
 #include <vector>
 
+#include "core/order_statistics.h"
+
 namespace ttlab::experiments {
 
 struct Interval {
@@ -17,9 +19,9 @@ struct Interval {
 double mean(const std::vector<double>& x);
 // Sample standard deviation (n - 1); 0 for fewer than two values.
 double stddev(const std::vector<double>& x);
-double median(std::vector<double> x);
-// Linear-interpolated quantile, q in [0, 1].
-double quantile(std::vector<double> x, double q);
+// median and the linear-interpolated quantile (core/order_statistics.h).
+using ::ttlab::median;
+using ::ttlab::quantile;
 
 // Two-sided Student-t quantile t_{1-(1-level)/2, dof}; dof >= 1.
 double studentTQuantile(double level, double dof);

@@ -21,9 +21,14 @@ class GunLanding final : public Experiment {
   explicit GunLanding(const Params& p) {
     config_.world.timestep_s = p.number("timestep_s", 0.002, 1e-4, 0.005);
     config_.park_robot = p.choice("posture", {"home", "park"}, std::string("home")) == "park";
-    config_.gun.speed_mps = sim::Distribution::uniform(p.number("speed_mps", 6.0, 0.5, 30.0), 0.3);
-    config_.gun.topspin_radps = sim::Distribution::uniform(0.0, p.number("topspin_radps", 30.0, 0.0, 1000.0));
-    config_.gun.sidespin_radps = sim::Distribution::uniform(0.0, p.number("sidespin_radps", 20.0, 0.0, 1000.0));
+    // The gun's ranges are sim/ball_gun.h's defaults; only these three are varied here.
+    const sim::BallGunConfig gun;
+    config_.gun.speed_mps = sim::Distribution::uniform(
+        p.number("speed_mps", gun.speed_mps.mean, 0.5, 30.0), gun.speed_mps.spread);
+    config_.gun.topspin_radps = sim::Distribution::uniform(
+        0.0, p.number("topspin_radps", gun.topspin_radps.spread, 0.0, 1000.0));
+    config_.gun.sidespin_radps = sim::Distribution::uniform(
+        0.0, p.number("sidespin_radps", gun.sidespin_radps.spread, 0.0, 1000.0));
     config_.max_duration_s = p.number("max_duration_s", 2.0, 0.1, 10.0);
   }
 

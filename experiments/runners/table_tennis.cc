@@ -287,7 +287,7 @@ class TableTennis final : public Experiment {
     setup_.basis.poly_degree = static_cast<int>(basis.integer("poly_degree", 1, -1, 10));
     setup_.learning = parseLearningMethod(
         p.choice("learning", {"map", "mle", "mle-blockdiag", "em-dirac", "lsm"}, "map"));
-    setup_.forecaster = PolicyForecasterSetup::read(p);
+    setup_.forecaster = readPolicyForecasterSetup(p);
     policies::ProMPPolicyConfig& c = setup_.promp;
     c.replanning = p.boolean("replanning", true);
     c.hitting.prior = p.choice("hit_prior", {"uniform", "gaussian"}, "gaussian") == "uniform"
@@ -305,14 +305,19 @@ class TableTennis final : public Experiment {
     setup_.episode.cameras.latency_s = 0.0;  // applied by the observer
     const Params gun = p.section("gun");
     sim::BallGunConfig& g = setup_.episode.gun;
-    g.speed_mps = sim::Distribution::uniform(gun.number("speed_mps", 6.0, 0.5),
-                                        gun.number("speed_spread_mps", 0.3, 0.0));
-    g.elevation_rad = sim::Distribution::uniform(gun.number("elevation_rad", 0.35),
-                                            gun.number("elevation_spread_rad", 0.05, 0.0));
-    g.azimuth_rad = sim::Distribution::uniform(0.0, gun.number("azimuth_spread_rad", 0.08, 0.0));
-    g.topspin_radps = sim::Distribution::uniform(gun.number("topspin_radps", 0.0),
-                                            gun.number("topspin_spread_radps", 30.0, 0.0));
-    g.sidespin_radps = sim::Distribution::uniform(0.0, gun.number("sidespin_spread_radps", 20.0, 0.0));
+    const sim::BallGunConfig d;  // sim/ball_gun.h's ranges are the defaults
+    g.speed_mps = sim::Distribution::uniform(gun.number("speed_mps", d.speed_mps.mean, 0.5),
+                                             gun.number("speed_spread_mps", d.speed_mps.spread, 0.0));
+    g.elevation_rad = sim::Distribution::uniform(
+        gun.number("elevation_rad", d.elevation_rad.mean),
+        gun.number("elevation_spread_rad", d.elevation_rad.spread, 0.0));
+    g.azimuth_rad = sim::Distribution::uniform(
+        d.azimuth_rad.mean, gun.number("azimuth_spread_rad", d.azimuth_rad.spread, 0.0));
+    g.topspin_radps = sim::Distribution::uniform(
+        gun.number("topspin_radps", d.topspin_radps.mean),
+        gun.number("topspin_spread_radps", d.topspin_radps.spread, 0.0));
+    g.sidespin_radps = sim::Distribution::uniform(
+        d.sidespin_radps.mean, gun.number("sidespin_spread_radps", d.sidespin_radps.spread, 0.0));
     // The teacher's aim and its spread (policies/teacher_policy.h's TeacherConfig).
     const Params teacher = p.section("teacher");
     policies::TeacherConfig& t = setup_.teacher;
