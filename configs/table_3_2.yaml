@@ -8,11 +8,11 @@ description: "Consensus run time vs cameras (thesis table 3.2)"
 seed: 32
 trials: 20
 sweep:
-  method: [alg7, robust]
+  consensus: [alg7, robust]
   cameras: [4, 8, 15, 30, 50]
 params:
-  outlier_prob: 0.1
-  noise_px: 1.3
+  detection_outlier_prob: 0.1
+  pixel_noise_px: 1.3
   epsilon_px: 4.0
   repeats: 200
   workspace_m: {min: [-0.7, -1.8, 0.85], max: [0.7, -0.9, 1.5]}
@@ -22,11 +22,11 @@ params:
 reference:
   source: "Thesis table 3.2 (sequential C++ Algorithm 7)"
   rows:
-    - {method: alg7, cameras: 4, run_time_ms: 0.001}
-    - {method: alg7, cameras: 8, run_time_ms: 0.012}
-    - {method: alg7, cameras: 15, run_time_ms: 0.015}
-    - {method: alg7, cameras: 30, run_time_ms: 3.02}
-    - {method: alg7, cameras: 50, run_time_ms: 11.46}
+    - {consensus: alg7, cameras: 4, run_time_ms: 0.001}
+    - {consensus: alg7, cameras: 8, run_time_ms: 0.012}
+    - {consensus: alg7, cameras: 15, run_time_ms: 0.015}
+    - {consensus: alg7, cameras: 30, run_time_ms: 3.02}
+    - {consensus: alg7, cameras: 50, run_time_ms: 11.46}
 plots:
-  - {file: run_time.png, x: cameras, y: run_time_ms, series: [method], logx: true, logy: true,
+  - {file: run_time.png, x: cameras, y: run_time_ms, series: [consensus], logx: true, logy: true,
      title: "Consensus run time per frame (ms)"}

@@ -23,7 +23,7 @@ params:
   frame_stride: 1
   outlier_px: 10.0
   gross_error_cm: 10.0
-  vision: {noise_px: 1.3, outlier_prob: 0.05, miss_prob: 0.05, epsilon_px: 4.0, method: robust,
+  vision: {pixel_noise_px: 1.3, detection_outlier_prob: 0.05, detection_miss_prob: 0.05, epsilon_px: 4.0, consensus: robust,
            gate_m: {min: [-1.0, -2.4, 0.76], max: [1.0, 2.4, 2.0]}}
   train_frames: 40
   train_seed: 1

@@ -90,7 +90,7 @@ int simulateDataset(const SimulateArgs& args) {
   const ConfigValue root = loadYamlFile(args.config);
   const Params p(root, "");
   const std::uint64_t seed = static_cast<std::uint64_t>(p.integer("seed", 1, 0));
-  const FlightDataConfig flights = FlightDataConfig::read(p.section("flights"));
+  const FlightDataConfig flights = readFlightDataConfig(p.section("flights"));
   rejectUnreadKeys(root, "");
   const FlightDataSet data = simulateFlights(flights, seed);
   writeFlightCsv(args.out, data);

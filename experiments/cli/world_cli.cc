@@ -17,8 +17,8 @@
 //                     values used, seed, counts.
 // Config keys (strict): seed, trajectories, duration_s, robot, park_robot, world{timestep_s,
 // aerodynamics}, gun{muzzle_x_m, muzzle_y_m, muzzle_z_m, speed_mps, azimuth_rad, elevation_rad,
-// topspin_radps, sidespin_radps}, cameras{rate_hz, latency_s}, vision{enabled, noise_px,
-// outlier_prob, epsilon_px}. A distribution is a number (fixed) or {mean: m, uniform: h} or
+// topspin_radps, sidespin_radps}, cameras{rate_hz, latency_s}, vision{enabled, pixel_noise_px,
+// detection_outlier_prob, epsilon_px}. A distribution is a number (fixed) or {mean: m, uniform: h} or
 // {mean: m, normal: sd}.
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -34,6 +34,7 @@
 #include "experiments/harness/config_tree.h"
 #include "experiments/harness/csv.h"
 #include "experiments/harness/params.h"
+#include "experiments/harness/renamed_keys.h"
 #include "experiments/cli/subcommand.h"
 #include "sim/camera_rig.h"
 #include "sim/episode.h"
@@ -51,8 +52,8 @@ constexpr int kFormatVersion = 1;
 
 struct VisionJob {
   bool enabled = false;
-  double noise_px = 1.3;
-  double outlier_prob = 0.0;
+  double pixel_noise_px = 1.3;
+  double detection_outlier_prob = 0.0;
   double epsilon_px = 4.0;
   int width_px = 640;
   int height_px = 480;
@@ -126,11 +127,12 @@ RecordJob readJob(const std::string& config_path) {
   const Params vision = params.section("vision");
   VisionJob& v = job.vision;
   v.enabled = vision.boolean("enabled", false);
-  v.noise_px = vision.number("noise_px", v.noise_px, 0.0);
-  v.outlier_prob = vision.number("outlier_prob", v.outlier_prob, 0.0, 1.0);
+  refuseRenamedKeys(vision, kRenamedVisionKeys);
+  v.pixel_noise_px = vision.number("pixel_noise_px", v.pixel_noise_px, 0.0);
+  v.detection_outlier_prob = vision.number("detection_outlier_prob", v.detection_outlier_prob, 0.0, 1.0);
   v.epsilon_px = vision.number("epsilon_px", v.epsilon_px, 0.0);
-  echo["vision"] = {{"enabled", v.enabled}, {"noise_px", v.noise_px}, {"outlier_prob", v.outlier_prob},
-                    {"epsilon_px", v.epsilon_px}, {"detector", "vision/detection_sim.h"},
+  echo["vision"] = {{"enabled", v.enabled}, {"pixel_noise_px", v.pixel_noise_px},
+                    {"detection_outlier_prob", v.detection_outlier_prob}, {"epsilon_px", v.epsilon_px}, {"detector", "vision/detection_sim.h"},
                     {"consensus", "vision/consensus.h kAlg7"}};
   rejectUnreadKeys(root, "");
   try {
@@ -173,6 +175,99 @@ struct FrameRecord {
 
 std::string flag(bool b) { return b ? "1" : "0"; }
 
+// The table bounces of one trajectory: how many, and where the first was (NaN if none).
+struct BounceSummary {
+  int count = 0;
+  double first_x_m = std::numeric_limits<double>::quiet_NaN();
+  double first_y_m = std::numeric_limits<double>::quiet_NaN();
+};
+
+// Flags each frame of trajectory n with the contact events since the frame before and writes its
+// trajectories.csv row.
+BounceSummary writeFrameRows(int n, bool vision_on, const std::vector<sim::ContactEvent>& events,
+                             std::vector<FrameRecord>* records, CsvWriter* frames_csv) {
+  BounceSummary bounces;
+  // Flags: an event belongs to the first frame at or after it.
+  size_t next = 0;
+  for (FrameRecord& r : *records) {
+    while (next < events.size() && events[next].t_s <= r.frame.t_s + 1e-12) {
+      const sim::ContactEvent& e = events[next++];
+      if (e.surface == sim::Surface::kTable) {
+        r.table = true;
+        if (bounces.count++ == 0) {
+          bounces.first_x_m = e.p_WBall.x();
+          bounces.first_y_m = e.p_WBall.y();
+        }
+      }
+      r.net = r.net || e.surface == sim::Surface::kNet;
+      r.racket = r.racket || e.surface == sim::Surface::kRacket;
+    }
+    const BallState& s = r.truth;
+    std::vector<std::string> row = {
+        std::to_string(n), std::to_string(r.frame.index), formatNumber(r.frame.t_s),
+        formatNumber(s.p_W.x()), formatNumber(s.p_W.y()), formatNumber(s.p_W.z()),
+        formatNumber(s.v_W.x()), formatNumber(s.v_W.y()), formatNumber(s.v_W.z()),
+        formatNumber(s.w_W.x()), formatNumber(s.w_W.y()), formatNumber(s.w_W.z()),
+        flag(r.table), flag(r.net), flag(r.racket)};
+    if (vision_on) {
+      row.push_back(flag(r.obs_found));
+      row.push_back(r.obs_found ? formatNumber(r.obs_W.x()) : "");
+      row.push_back(r.obs_found ? formatNumber(r.obs_W.y()) : "");
+      row.push_back(r.obs_found ? formatNumber(r.obs_W.z()) : "");
+      row.push_back(std::to_string(r.obs_support));
+      row.push_back(formatNumber(r.frame.available_s));
+    }
+    frames_csv->row(row);
+  }
+  return bounces;
+}
+
+// The columns of trajectories.csv: the truth, then with vision the observation.
+std::vector<std::string> trajectoryColumns(bool vision_on) {
+  std::vector<std::string> columns = {"trajectory", "frame", "t_s", "x_m", "y_m", "z_m",
+                                      "vx_mps", "vy_mps", "vz_mps", "wx_radps", "wy_radps",
+                                      "wz_radps", "table_bounce", "net_hit", "racket_hit"};
+  if (vision_on) {
+    for (const char* c : {"obs_found", "obs_x_m", "obs_y_m", "obs_z_m", "obs_support", "obs_available_s"}) {
+      columns.push_back(c);
+    }
+  }
+  return columns;
+}
+
+// metadata.json of a recorded data set with `columns` of trajectories.csv.
+json recordMetadata(const RecordJob& job, const std::vector<std::string>& columns,
+                    long total_frames) {
+  const bool vision_on = job.vision.enabled;
+  json meta;
+  meta["format_version"] = kFormatVersion;
+  meta["description"] =
+      "Gun launches in the ttlab MuJoCo world; ground-truth ball states at the camera frame times";
+  meta["world_frame"] =
+      "origin on the floor below the table centre; x along the net, y along the table (robot 0 at "
+      "y < 0), z up; playing surface z = 0.76 m; SI units";
+  meta["frame_rate_hz"] = job.episode.cameras.rate_hz;
+  meta["trajectories"] = job.trajectories;
+  meta["frames"] = total_frames;
+  meta["files"] = {{"trajectories.csv", "one row per frame"}, {"launches.csv", "one row per trajectory"}};
+  json cols = json::object();
+  const char* units[] = {"id", "index from 0", "s since launch", "m", "m", "m", "m/s", "m/s", "m/s",
+                         "rad/s", "rad/s", "rad/s", "0/1 table bounce in (prev frame, frame]",
+                         "0/1 net contact in (prev frame, frame]", "0/1 racket contact in (prev frame, frame]"};
+  for (size_t i = 0; i < 15; ++i) cols[columns[i]] = units[i];
+  if (vision_on) {
+    cols["obs_found"] = "0/1 vision produced a position (0: gap)";
+    cols["obs_x_m"] = "m, empty when obs_found = 0";
+    cols["obs_y_m"] = "m, empty when obs_found = 0";
+    cols["obs_z_m"] = "m, empty when obs_found = 0";
+    cols["obs_support"] = "cameras supporting the consensus point";
+    cols["obs_available_s"] = "s, t_s + vision latency";
+  }
+  meta["columns"] = cols;
+  meta["config"] = job.config_echo;
+  return meta;
+}
+
 int runRecord(const std::string& config_path, const std::string& out_dir) {
   const RecordJob job = readJob(config_path);
   sim::Episode episode(job.episode);
@@ -184,21 +279,14 @@ int runRecord(const std::string& config_path, const std::string& out_dir) {
     rig = visionRigFromWorld(episode.world(), job.vision.width_px, job.vision.height_px);
     consensus = std::make_unique<vision::ConsensusModel>(rig);
   }
-  vision::DetectionSimOptions detection{job.vision.noise_px, job.vision.outlier_prob};
+  vision::DetectionSimOptions detection{job.vision.pixel_noise_px, job.vision.detection_outlier_prob};
   vision::ConsensusOptions consensus_options;
   consensus_options.epsilon_px = job.vision.epsilon_px;
   vision::SimulatedDetections detections;
   vision::ConsensusResult result;
 
   CsvWriter frames_csv, launches_csv;
-  std::vector<std::string> columns = {"trajectory", "frame", "t_s", "x_m", "y_m", "z_m",
-                                      "vx_mps", "vy_mps", "vz_mps", "wx_radps", "wy_radps",
-                                      "wz_radps", "table_bounce", "net_hit", "racket_hit"};
-  if (vision_on) {
-    for (const char* c : {"obs_found", "obs_x_m", "obs_y_m", "obs_z_m", "obs_support", "obs_available_s"}) {
-      columns.push_back(c);
-    }
-  }
+  const std::vector<std::string> columns = trajectoryColumns(vision_on);
   frames_csv.header(columns);
   launches_csv.header({"trajectory", "frames", "x_m", "y_m", "z_m", "vx_mps", "vy_mps", "vz_mps",
                        "wx_radps", "wy_radps", "wz_radps", "table_bounces", "first_bounce_x_m",
@@ -231,79 +319,21 @@ int runRecord(const std::string& config_path, const std::string& out_dir) {
       for (const sim::ContactEvent& e : episode.world().stepEvents()) events.push_back(e);
     }
     for (const sim::ContactEvent& e : episode.world().stepEvents()) events.push_back(e);
-    // Flags: an event belongs to the first frame at or after it.
-    size_t next = 0;
-    int table_bounces = 0;
-    double first_x = std::numeric_limits<double>::quiet_NaN(), first_y = first_x;
-    for (FrameRecord& r : records) {
-      while (next < events.size() && events[next].t_s <= r.frame.t_s + 1e-12) {
-        const sim::ContactEvent& e = events[next++];
-        if (e.surface == sim::Surface::kTable) {
-          r.table = true;
-          if (table_bounces++ == 0) {
-            first_x = e.p_WBall.x();
-            first_y = e.p_WBall.y();
-          }
-        }
-        r.net = r.net || e.surface == sim::Surface::kNet;
-        r.racket = r.racket || e.surface == sim::Surface::kRacket;
-      }
-      const BallState& s = r.truth;
-      std::vector<std::string> row = {
-          std::to_string(n), std::to_string(r.frame.index), formatNumber(r.frame.t_s),
-          formatNumber(s.p_W.x()), formatNumber(s.p_W.y()), formatNumber(s.p_W.z()),
-          formatNumber(s.v_W.x()), formatNumber(s.v_W.y()), formatNumber(s.v_W.z()),
-          formatNumber(s.w_W.x()), formatNumber(s.w_W.y()), formatNumber(s.w_W.z()),
-          flag(r.table), flag(r.net), flag(r.racket)};
-      if (vision_on) {
-        row.push_back(flag(r.obs_found));
-        row.push_back(r.obs_found ? formatNumber(r.obs_W.x()) : "");
-        row.push_back(r.obs_found ? formatNumber(r.obs_W.y()) : "");
-        row.push_back(r.obs_found ? formatNumber(r.obs_W.z()) : "");
-        row.push_back(std::to_string(r.obs_support));
-        row.push_back(formatNumber(r.frame.available_s));
-      }
-      frames_csv.row(row);
-    }
+    const BounceSummary bounces = writeFrameRows(n, vision_on, events, &records, &frames_csv);
     total_frames += static_cast<long>(records.size());
     const BallState& l = launch.ball;
     launches_csv.row({std::to_string(n), std::to_string(records.size()), formatNumber(l.p_W.x()),
                       formatNumber(l.p_W.y()), formatNumber(l.p_W.z()), formatNumber(l.v_W.x()),
                       formatNumber(l.v_W.y()), formatNumber(l.v_W.z()), formatNumber(l.w_W.x()),
-                      formatNumber(l.w_W.y()), formatNumber(l.w_W.z()), std::to_string(table_bounces),
-                      formatNumber(first_x), formatNumber(first_y)});
+                      formatNumber(l.w_W.y()), formatNumber(l.w_W.z()), std::to_string(bounces.count),
+                      formatNumber(bounces.first_x_m), formatNumber(bounces.first_y_m)});
     if ((n + 1) % 100 == 0 || n + 1 == job.trajectories) {
       std::fprintf(stderr, "\rttlab record: %d/%d trajectories", n + 1, job.trajectories);
     }
   }
   std::fprintf(stderr, "\n");
 
-  json meta;
-  meta["format_version"] = kFormatVersion;
-  meta["description"] =
-      "Gun launches in the ttlab MuJoCo world; ground-truth ball states at the camera frame times";
-  meta["world_frame"] =
-      "origin on the floor below the table centre; x along the net, y along the table (robot 0 at "
-      "y < 0), z up; playing surface z = 0.76 m; SI units";
-  meta["frame_rate_hz"] = job.episode.cameras.rate_hz;
-  meta["trajectories"] = job.trajectories;
-  meta["frames"] = total_frames;
-  meta["files"] = {{"trajectories.csv", "one row per frame"}, {"launches.csv", "one row per trajectory"}};
-  json cols = json::object();
-  const char* units[] = {"id", "index from 0", "s since launch", "m", "m", "m", "m/s", "m/s", "m/s",
-                         "rad/s", "rad/s", "rad/s", "0/1 table bounce in (prev frame, frame]",
-                         "0/1 net contact in (prev frame, frame]", "0/1 racket contact in (prev frame, frame]"};
-  for (size_t i = 0; i < 15; ++i) cols[columns[i]] = units[i];
-  if (vision_on) {
-    cols["obs_found"] = "0/1 vision produced a position (0: gap)";
-    cols["obs_x_m"] = "m, empty when obs_found = 0";
-    cols["obs_y_m"] = "m, empty when obs_found = 0";
-    cols["obs_z_m"] = "m, empty when obs_found = 0";
-    cols["obs_support"] = "cameras supporting the consensus point";
-    cols["obs_available_s"] = "s, t_s + vision latency";
-  }
-  meta["columns"] = cols;
-  meta["config"] = job.config_echo;
+  const json meta = recordMetadata(job, columns, total_frames);
   fs::create_directories(out_dir);
   writeFileAtomically((fs::path(out_dir) / "trajectories.csv").string(), frames_csv.str());
   writeFileAtomically((fs::path(out_dir) / "launches.csv").string(), launches_csv.str());

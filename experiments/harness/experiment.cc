@@ -63,6 +63,17 @@ bool ExperimentRegistry::add(ExperimentInfo info) {
   return true;
 }
 
+bool ExperimentRegistry::addRenamed(const std::string& old_name, const std::string& new_name) {
+  ExperimentInfo info;
+  info.name = old_name;
+  info.description = "renamed: " + new_name;
+  info.renamed_to = new_name;
+  info.factory = [old_name, new_name](const Params& p) -> std::unique_ptr<Experiment> {
+    p.fail("", "experiment \"" + old_name + "\" was renamed: use experiment: " + new_name);
+  };
+  return add(std::move(info));
+}
+
 const ExperimentInfo* ExperimentRegistry::find(const std::string& name) const {
   for (const ExperimentInfo& info : infos_) {
     if (info.name == name) return &info;
@@ -72,7 +83,9 @@ const ExperimentInfo* ExperimentRegistry::find(const std::string& name) const {
 
 std::vector<std::string> ExperimentRegistry::names() const {
   std::vector<std::string> out;
-  for (const ExperimentInfo& info : infos_) out.push_back(info.name);
+  for (const ExperimentInfo& info : infos_) {
+    if (info.renamed_to.empty()) out.push_back(info.name);
+  }
   std::sort(out.begin(), out.end());
   return out;
 }

@@ -75,6 +75,9 @@ struct ExperimentInfo {
   std::string name;
   std::string description;
   ExperimentFactory factory;
+  // Non-empty: `name` is an old name of this experiment. Its factory refuses every config with
+  // an error naming the new one, and names() leaves it out.
+  std::string renamed_to;
 };
 
 // Registry of runners, filled by TTLAB_REGISTER_EXPERIMENT at static-initialisation time.
@@ -82,6 +85,7 @@ class ExperimentRegistry {
  public:
   static ExperimentRegistry& instance();
   bool add(ExperimentInfo info);
+  bool addRenamed(const std::string& old_name, const std::string& new_name);
   const ExperimentInfo* find(const std::string& name) const;
   std::vector<std::string> names() const;
 
@@ -97,4 +101,10 @@ class ExperimentRegistry {
 // Registers a runner: TTLAB_REGISTER_EXPERIMENT("table_3_1", "Consensus ...", makeTable31);
 #define TTLAB_REGISTER_EXPERIMENT(name, description, factory)                              \
   static const bool TTLAB_CONCAT(ttlab_registered_experiment_, __LINE__) =                 \
-      ::ttlab::experiments::ExperimentRegistry::instance().add({name, description, factory})
+      ::ttlab::experiments::ExperimentRegistry::instance().add({name, description, factory, ""})
+
+// Keeps an old experiment name as an error naming the new one:
+// TTLAB_RENAMED_EXPERIMENT("fig_4_3", "forecast_error_vs_horizon");
+#define TTLAB_RENAMED_EXPERIMENT(old_name, new_name)                                        \
+  static const bool TTLAB_CONCAT(ttlab_renamed_experiment_, __LINE__) =                    \
+      ::ttlab::experiments::ExperimentRegistry::instance().addRenamed(old_name, new_name)

@@ -26,7 +26,7 @@ void readRange(const Params& p, const char* key, double range[2]) {
 
 }  // namespace
 
-FlightDataConfig FlightDataConfig::read(const Params& p) {
+FlightDataConfig readFlightDataConfig(const Params& p) {
   FlightDataConfig c;
   c.count = static_cast<int>(p.integer("count", c.count, 1, 1000000));
   c.max_steps = static_cast<int>(p.integer("max_steps", c.max_steps, 2, 100000));

@@ -46,10 +46,10 @@ struct FlightDataConfig {
   double vz_range_mps[2] = {1.6, 2.4};
   // Spin: magnitude uniform in [0, spin_max_rad_s] about a uniformly random axis (0 = no spin).
   double spin_max_rad_s = 0.0;
-
-  // Reads the keys above from `p` (all optional).
-  static FlightDataConfig read(const Params& p);
 };
+
+// Reads FlightDataConfig's keys from `p` (all optional).
+FlightDataConfig readFlightDataConfig(const Params& p);
 
 struct FlightDataSet {
   std::vector<SampledTrajectory> observed;  // what a forecaster sees

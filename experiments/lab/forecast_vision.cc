@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "core/random.h"
+#include "experiments/harness/renamed_keys.h"
 #include "sim/camera_rig.h"
 #include "vision/rig_yaml.h"
 
@@ -24,13 +25,14 @@ Eigen::Vector3d vector3(const Params& p, std::string_view key, const Eigen::Vect
 
 }  // namespace
 
-GeometricVisionConfig GeometricVisionConfig::read(const Params& p) {
+GeometricVisionConfig readGeometricVisionConfig(const Params& p) {
+  refuseRenamedKeys(p, kRenamedVisionKeys);
   GeometricVisionConfig c;
-  c.noise_px = p.number("noise_px", c.noise_px, 0.0, 100.0);
-  c.outlier_prob = p.number("outlier_prob", c.outlier_prob, 0.0, 1.0);
-  c.miss_prob = p.number("miss_prob", c.miss_prob, 0.0, 1.0);
+  c.pixel_noise_px = p.number("pixel_noise_px", c.pixel_noise_px, 0.0, 100.0);
+  c.detection_outlier_prob = p.number("detection_outlier_prob", c.detection_outlier_prob, 0.0, 1.0);
+  c.detection_miss_prob = p.number("detection_miss_prob", c.detection_miss_prob, 0.0, 1.0);
   c.epsilon_px = p.number("epsilon_px", c.epsilon_px, 1e-6);
-  c.method = vision::parseConsensusMethod(p.choice("method", {"alg7", "robust"}, "robust"));
+  c.consensus = vision::parseConsensusMethod(p.choice("consensus", {"alg7", "robust"}, "robust"));
   const Params gate = p.section("gate_m");
   c.gate_W = Eigen::AlignedBox3d(vector3(gate, "min", c.gate_W.min()),
                                  vector3(gate, "max", c.gate_W.max()));
@@ -51,7 +53,7 @@ GeometricVision::GeometricVision(const GeometricVisionConfig& config) : config_(
     rig_ = vision::readRigYaml(config_.rig_path);
   }
   model_ = std::make_unique<vision::ConsensusModel>(rig_);
-  options_.method = config_.method;
+  options_.method = config_.consensus;
   options_.epsilon_px = config_.epsilon_px;
   options_.workspace_W = config_.gate_W;
 }
@@ -60,13 +62,13 @@ Eigen::Vector3d GeometricVision::observe(const Eigen::Vector3d& p_W, std::mt1993
   thread_local vision::ConsensusWorkspace workspace;
   thread_local vision::SimulatedDetections detections;
   thread_local vision::ConsensusResult result;
-  const vision::DetectionSimOptions sim{config_.noise_px, config_.outlier_prob};
+  const vision::DetectionSimOptions sim{config_.pixel_noise_px, config_.detection_outlier_prob};
   vision::simulateDetections(rig_, p_W, sim, rng, &detections);
   auto& obs = detections.observations;
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   std::size_t kept = 0;
   for (std::size_t i = 0; i < obs.size(); ++i) {
-    if (unit(rng) >= config_.miss_prob) obs[kept++] = obs[i];
+    if (unit(rng) >= config_.detection_miss_prob) obs[kept++] = obs[i];
   }
   obs.resize(kept);
   vision::consensusTriangulate(*model_, obs, options_, &workspace, &result);

@@ -28,19 +28,19 @@
 namespace ttlab::experiments {
 
 struct GeometricVisionConfig {
-  double noise_px = 1.3;
-  double outlier_prob = 0.05;
-  double miss_prob = 0.05;
+  double pixel_noise_px = 1.3;
+  double detection_outlier_prob = 0.05;
+  double detection_miss_prob = 0.05;
   double epsilon_px = 4.0;
-  vision::ConsensusMethod method = vision::ConsensusMethod::kRobust;
-  // The play volume (vision's table_3_1 gate): above the table top, over the table plus margin.
-  Eigen::AlignedBox3d gate_W{Eigen::Vector3d(-1.0, -2.4, 0.76), Eigen::Vector3d(1.0, 2.4, 2.0)};
+  vision::ConsensusMethod consensus = vision::ConsensusMethod::kRobust;
+  Eigen::AlignedBox3d gate_W = vision::kTablePlayVolume_W;
   std::string rig_path;
-
-  // Keys noise_px, outlier_prob, miss_prob, epsilon_px, method, gate_m{min, max}, rig (all
-  // optional; defaults above).
-  static GeometricVisionConfig read(const Params& p);
 };
+
+// Keys pixel_noise_px, detection_outlier_prob, detection_miss_prob, epsilon_px, consensus,
+// gate_m{min, max}, rig (all optional; defaults above). The old keys noise_px, outlier_prob,
+// miss_prob and method are refused with the new key's name.
+GeometricVisionConfig readGeometricVisionConfig(const Params& p);
 
 class GeometricVision {
  public:

@@ -12,7 +12,7 @@
 
 namespace ttlab::experiments {
 
-PolicyForecasterSetup PolicyForecasterSetup::read(const Params& p) {
+PolicyForecasterSetup readPolicyForecasterSetup(const Params& p) {
   PolicyForecasterSetup s;
   s.kind = p.choice("forecaster", {"physics", "ekf", "tvae", "promp"}, "physics");
   const Params b = p.section("ball_model");

@@ -66,11 +66,11 @@ struct PolicyForecasterSetup {
   nn::NnTrainOptions training;
   std::string tvae_model;
   int tvae_samples = 30;
-
-  // Reads `forecaster` and the `ball_model` section of the runner's params. Every ball_model key
-  // is read whatever the forecaster, so the strict check accepts one section for all cells.
-  static PolicyForecasterSetup read(const Params& p);
 };
+
+// Reads `forecaster` and the `ball_model` section of the runner's params. Every ball_model key
+// is read whatever the forecaster, so the strict check accepts one section for all cells.
+PolicyForecasterSetup readPolicyForecasterSetup(const Params& p);
 
 // Gun launches in an Episode with the robot parked, observed from the launch (t = 0) at every
 // camera frame for duration_s: entry k at k / rate_hz (NaN = missing, or the ball below

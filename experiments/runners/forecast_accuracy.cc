@@ -1,7 +1,7 @@
 // Ball forecasting experiments of thesis chapter 4.
 //
-//   fig_4_3  error (distance of the predicted mean to the true position, cm) vs prediction horizon
-//            given the first `observed_steps` observations, for each model, plus the
+//   forecast_error_vs_horizon (thesis fig. 4.3, configs/fig_4_3.yaml): error (distance of the
+//            predicted mean to the true position, cm) vs prediction horizon given the first `observed_steps` observations, for each model, plus the
 //            log-likelihood of the truth under each model's per-step Gaussian. Rows:
 //            dataset, model, horizon_steps, mean_error_cm, std_error_cm, median_error_cm,
 //            mean_error_no_net_cm (over the test flights that did not touch the net: the
@@ -9,15 +9,16 @@
 //            few they get metres wrong dominate the plain mean), minus_physics_no_net_cm and
 //            its 95% interval minus_physics_ci95_{lo,hi}_cm (the model's error minus the
 //            physics model's on the same flights clear of the net), loglik_truth, n.
-//   fig_4_4  mean error over the rest of the flight vs number of observed steps. Rows:
-//            dataset, model, observed_steps, mean_error_cm, mean_error_no_net_cm (as fig_4_3).
+//   forecast_error_vs_observations (thesis fig. 4.4, configs/fig_4_4.yaml): mean error over the
+//            rest of the flight vs number of observed steps. Rows: dataset, model,
+//            observed_steps, mean_error_cm, mean_error_no_net_cm (as forecast_error_vs_horizon).
 // One trial = one test flight. prepare() simulates the training and test flights
 // (experiments/lab/forecast_data.h; `dataset: nospin | spin` picks the launch spin and the vision
 // error model), or, when the data set's section names a `ttlab record` folder in `recorded`,
 // takes MuJoCo flights from it seen through geometric vision (experiments/lab/forecast_vision.h);
 // then trains the TVAE and LSTM on the training flights (or loads them from `tvae_model` /
 // `lstm_model`). Params (strict):
-//   dataset, models, observed_steps, horizons (fig_4_3), test_flights, samples,
+//   dataset, models, observed_steps, horizons (forecast_error_vs_horizon), test_flights, samples,
 //   nospin: {flight keys, recorded, floor_z_m, vision: {...}}, spin: {same}, train_flights,
 //   physics: {fit_points, poly_degree, refine_with_physics}, ekf: {accel_noise_m2_s3, init_points},
 //   tvae: {...}, lstm: {...}, training: {...} (both networks), tvae_training: {...} (the TVAE's,
@@ -64,7 +65,7 @@ FlightDataConfig datasetDefaults(const std::string& name) {
 FlightDataConfig readDataset(const Params& p, const std::string& name) {
   const FlightDataConfig d = datasetDefaults(name);
   const Params s = p.section(name);
-  FlightDataConfig c = FlightDataConfig::read(s);
+  FlightDataConfig c = readFlightDataConfig(s);
   // FlightDataConfig::read defaults are the generic ones; apply the data set's where unset.
   if (!s.has("max_steps")) c.max_steps = d.max_steps;
   if (!s.has("spin_max_rad_s")) c.spin_max_rad_s = d.spin_max_rad_s;
@@ -81,15 +82,15 @@ struct RecordedSource {
   std::string dataset;  // empty: simulated flights
   double floor_z_m = 0.1;
   GeometricVisionConfig vision;
-
-  static RecordedSource read(const Params& p) {
-    RecordedSource r;
-    r.dataset = p.has("recorded") ? p.path("recorded") : "";
-    r.floor_z_m = p.number("floor_z_m", r.floor_z_m, -10.0, 10.0);
-    r.vision = GeometricVisionConfig::read(p.section("vision"));
-    return r;
-  }
 };
+
+RecordedSource readRecordedSource(const Params& p) {
+  RecordedSource r;
+  r.dataset = p.has("recorded") ? p.path("recorded") : "";
+  r.floor_z_m = p.number("floor_z_m", r.floor_z_m, -10.0, 10.0);
+  r.vision = readGeometricVisionConfig(p.section("vision"));
+  return r;
+}
 
 struct ForecastSetup {
   std::string dataset;
@@ -105,53 +106,53 @@ struct ForecastSetup {
   nn::LstmConfig lstm;
   nn::NnTrainOptions training, tvae_training;
   std::string tvae_model, lstm_model;
-
-  static ForecastSetup read(const Params& p) {
-    ForecastSetup s;
-    s.dataset = p.choice("dataset", {"nospin", "spin"});
-    // Both data set sections are always readable (the sweep picks one).
-    const FlightDataConfig nospin = readDataset(p, "nospin");
-    const FlightDataConfig spin = readDataset(p, "spin");
-    s.flights = s.dataset == "spin" ? spin : nospin;
-    const RecordedSource recorded_nospin = RecordedSource::read(p.section("nospin"));
-    const RecordedSource recorded_spin = RecordedSource::read(p.section("spin"));
-    s.recorded = s.dataset == "spin" ? recorded_spin : recorded_nospin;
-    const ConfigValue* models = p.raw("models");
-    if (models == nullptr) {
-      s.models = {"physics", "ekf", "tvae", "lstm"};
-    } else {
-      if (!models->isSequence() || models->items().empty()) {
-        p.fail("models", "expected a list of physics, ekf, tvae, lstm");
-      }
-      for (const ConfigValue& m : models->items()) {
-        if (m.text() != "physics" && m.text() != "ekf" && m.text() != "tvae" &&
-            m.text() != "lstm") {
-          p.fail("models", "unknown model \"" + m.text() + "\", expected physics, ekf, tvae, lstm");
-        }
-        s.models.push_back(m.text());
-      }
-    }
-    s.train_flights = static_cast<int>(p.integer("train_flights", 2000, 2, 1000000));
-    s.test_flights = static_cast<int>(p.integer("test_flights", 200, 1, 1000000));
-    s.samples = static_cast<int>(p.integer("samples", 30, 2, 10000));
-    const Params ph = p.section("physics");
-    s.physics.fit.fit_points = static_cast<int>(ph.integer("fit_points", 30, 4, 10000));
-    s.physics.fit.poly_degree = static_cast<int>(ph.integer("poly_degree", 2, 1, 5));
-    s.physics.fit.refine_with_physics = ph.boolean("refine_with_physics", true);
-    s.physics.fit.noise_std_m = s.flights.noise_m > 0 ? s.flights.noise_m : 1e-3;
-    const Params ek = p.section("ekf");
-    s.ekf.accel_noise_m2_s3 = ek.number("accel_noise_m2_s3", 1.0, 0.0, 1e6);
-    s.ekf.init_points = static_cast<int>(ek.integer("init_points", 12, 4, 10000));
-    s.ekf.noise_std_m = s.physics.fit.noise_std_m;
-    s.tvae = readTvaeConfig(p.section("tvae"));
-    s.lstm = readLstmConfig(p.section("lstm"));
-    s.training = readTrainOptions(p.section("training"));
-    s.tvae_training = readTrainOptions(p.section("tvae_training"), s.training);
-    s.tvae_model = p.has("tvae_model") ? p.path("tvae_model") : "";
-    s.lstm_model = p.has("lstm_model") ? p.path("lstm_model") : "";
-    return s;
-  }
 };
+
+ForecastSetup readForecastSetup(const Params& p) {
+  ForecastSetup s;
+  s.dataset = p.choice("dataset", {"nospin", "spin"});
+  // Both data set sections are always readable (the sweep picks one).
+  const FlightDataConfig nospin = readDataset(p, "nospin");
+  const FlightDataConfig spin = readDataset(p, "spin");
+  s.flights = s.dataset == "spin" ? spin : nospin;
+  const RecordedSource recorded_nospin = readRecordedSource(p.section("nospin"));
+  const RecordedSource recorded_spin = readRecordedSource(p.section("spin"));
+  s.recorded = s.dataset == "spin" ? recorded_spin : recorded_nospin;
+  const ConfigValue* models = p.raw("models");
+  if (models == nullptr) {
+    s.models = {"physics", "ekf", "tvae", "lstm"};
+  } else {
+    if (!models->isSequence() || models->items().empty()) {
+      p.fail("models", "expected a list of physics, ekf, tvae, lstm");
+    }
+    for (const ConfigValue& m : models->items()) {
+      if (m.text() != "physics" && m.text() != "ekf" && m.text() != "tvae" &&
+          m.text() != "lstm") {
+        p.fail("models", "unknown model \"" + m.text() + "\", expected physics, ekf, tvae, lstm");
+      }
+      s.models.push_back(m.text());
+    }
+  }
+  s.train_flights = static_cast<int>(p.integer("train_flights", 2000, 2, 1000000));
+  s.test_flights = static_cast<int>(p.integer("test_flights", 200, 1, 1000000));
+  s.samples = static_cast<int>(p.integer("samples", 30, 2, 10000));
+  const Params ph = p.section("physics");
+  s.physics.fit.fit_points = static_cast<int>(ph.integer("fit_points", 30, 4, 10000));
+  s.physics.fit.poly_degree = static_cast<int>(ph.integer("poly_degree", 2, 1, 5));
+  s.physics.fit.refine_with_physics = ph.boolean("refine_with_physics", true);
+  s.physics.fit.noise_std_m = s.flights.noise_m > 0 ? s.flights.noise_m : 1e-3;
+  const Params ek = p.section("ekf");
+  s.ekf.accel_noise_m2_s3 = ek.number("accel_noise_m2_s3", 1.0, 0.0, 1e6);
+  s.ekf.init_points = static_cast<int>(ek.integer("init_points", 12, 4, 10000));
+  s.ekf.noise_std_m = s.physics.fit.noise_std_m;
+  s.tvae = readTvaeConfig(p.section("tvae"));
+  s.lstm = readLstmConfig(p.section("lstm"));
+  s.training = readTrainOptions(p.section("training"));
+  s.tvae_training = readTrainOptions(p.section("tvae_training"), s.training);
+  s.tvae_model = p.has("tvae_model") ? p.path("tvae_model") : "";
+  s.lstm_model = p.has("lstm_model") ? p.path("lstm_model") : "";
+  return s;
+}
 
 // Data and trained models of one cell.
 struct ForecastBench {
@@ -177,7 +178,7 @@ struct ForecastBench {
       const auto flights = readRecordedFlights(s.recorded.dataset, s.recorded.floor_z_m, &net_hit);
       const int n = static_cast<int>(flights.size());
       const int needed = s.test_flights + (train_needed ? s.train_flights : 0);
-      TTLAB_CHECK(n >= needed, "fig_4_3/fig_4_4", s.recorded.dataset, " has ", n,
+      TTLAB_CHECK(n >= needed, "forecast_accuracy", s.recorded.dataset, " has ", n,
                   " trajectories, test_flights (+ train_flights when training) need ", needed);
       const GeometricVision vision(s.recorded.vision);
       test = observeFlights(flights, n - s.test_flights, s.test_flights, s.flights.max_steps,
@@ -231,9 +232,9 @@ struct ForecastBench {
   }
 };
 
-class Fig43 final : public Experiment {
+class ErrorVsHorizon final : public Experiment {
  public:
-  Fig43(ForecastSetup setup, int observed, std::vector<int> horizons)
+  ErrorVsHorizon(ForecastSetup setup, int observed, std::vector<int> horizons)
       : s_(std::move(setup)), observed_(observed), horizons_(std::move(horizons)) {}
 
   std::vector<MetricSpec> metrics() const override {
@@ -249,7 +250,7 @@ class Fig43 final : public Experiment {
   void prepare(std::mt19937_64& rng) override { bench_.prepare(s_, rng); }
 
   TrialRecord runTrial(std::int64_t trial, std::mt19937_64& rng) const override {
-    TTLAB_CHECK(trial < s_.test_flights, "fig_4_3", "trial ", trial, " but only ",
+    TTLAB_CHECK(trial < s_.test_flights, "forecast_error_vs_horizon", "trial ", trial, " but only ",
                 s_.test_flights, " test flights (set params.test_flights >= trials)");
     TrialRecord r;
     const int i = static_cast<int>(trial);
@@ -328,9 +329,9 @@ class Fig43 final : public Experiment {
   ForecastBench bench_;
 };
 
-class Fig44 final : public Experiment {
+class ErrorVsObservations final : public Experiment {
  public:
-  Fig44(ForecastSetup setup, std::vector<int> observed, int future)
+  ErrorVsObservations(ForecastSetup setup, std::vector<int> observed, int future)
       : s_(std::move(setup)), observed_(std::move(observed)), future_(future) {}
 
   std::vector<MetricSpec> metrics() const override {
@@ -338,15 +339,15 @@ class Fig44 final : public Experiment {
     for (const auto& model : s_.models) {
       for (int n : observed_) m.push_back({"err_" + model + "_" + std::to_string(n)});
     }
-    m.push_back({"net_hit"});  // as fig_4_3
+    m.push_back({"net_hit"});  // as forecast_error_vs_horizon
     return m;
   }
 
   void prepare(std::mt19937_64& rng) override { bench_.prepare(s_, rng); }
 
   TrialRecord runTrial(std::int64_t trial, std::mt19937_64& rng) const override {
-    TTLAB_CHECK(trial < s_.test_flights, "fig_4_4", "trial ", trial, " but only ",
-                s_.test_flights, " test flights (set params.test_flights >= trials)");
+    TTLAB_CHECK(trial < s_.test_flights, "forecast_error_vs_observations", "trial ", trial,
+                " but only ", s_.test_flights, " test flights (set params.test_flights >= trials)");
     TrialRecord r;
     const int i = static_cast<int>(trial);
     const SampledTrajectory& truth = bench_.test.truth[i];
@@ -415,32 +416,33 @@ std::vector<int> readSteps(const Params& p, const char* key, std::vector<double>
   return out;
 }
 
-std::unique_ptr<Experiment> makeFig43(const Params& p) {
-  ForecastSetup s = ForecastSetup::read(p);
+std::unique_ptr<Experiment> makeErrorVsHorizon(const Params& p) {
+  ForecastSetup s = readForecastSetup(p);
   const int observed = static_cast<int>(p.integer("observed_steps", 30, 1, 100000));
   std::vector<int> horizons =
       readSteps(p, "horizons", {1, 5, 10, 20, 40, 60, 80, 100, 120, 150});
   if (observed + horizons.back() > s.tvae.horizon_steps) {
     p.fail("horizons", "observed_steps + the longest horizon exceed tvae.horizon_steps");
   }
-  return std::make_unique<Fig43>(std::move(s), observed, std::move(horizons));
+  return std::make_unique<ErrorVsHorizon>(std::move(s), observed, std::move(horizons));
 }
 
-std::unique_ptr<Experiment> makeFig44(const Params& p) {
-  ForecastSetup s = ForecastSetup::read(p);
+std::unique_ptr<Experiment> makeErrorVsObservations(const Params& p) {
+  ForecastSetup s = readForecastSetup(p);
   std::vector<int> observed =
       readSteps(p, "observed_steps", {10, 20, 30, 40, 50, 75, 100, 125, 150});
   const int future = static_cast<int>(p.integer("future_steps", 200, 1, 100000));
-  return std::make_unique<Fig44>(std::move(s), std::move(observed), future);
+  return std::make_unique<ErrorVsObservations>(std::move(s), std::move(observed), future);
 }
 
-TTLAB_REGISTER_EXPERIMENT("fig_4_3",
-                          "Ball forecasting error vs horizon: physics, EKF, TVAE, LSTM (thesis "
-                          "fig. 4.3)",
-                          makeFig43);
-TTLAB_REGISTER_EXPERIMENT("fig_4_4",
-                          "Ball forecasting error vs number of observations (thesis fig. 4.4)",
-                          makeFig44);
+TTLAB_REGISTER_EXPERIMENT("forecast_error_vs_horizon",
+                          "Ball forecasting error vs horizon: physics, EKF, TVAE, LSTM",
+                          makeErrorVsHorizon);
+TTLAB_REGISTER_EXPERIMENT("forecast_error_vs_observations",
+                          "Ball forecasting error vs number of observations",
+                          makeErrorVsObservations);
+TTLAB_RENAMED_EXPERIMENT("fig_4_3", "forecast_error_vs_horizon");
+TTLAB_RENAMED_EXPERIMENT("fig_4_4", "forecast_error_vs_observations");
 
 }  // namespace
 }  // namespace ttlab::experiments

@@ -4,9 +4,9 @@
 //   tracker_reliability  one trial = one ball flight. Every 180 Hz frame of the flight's true
 //            positions is seen by a camera rig (vision/detection_sim.h: pinhole projection, 1.3 px
 //            Gaussian noise, each report replaced by a uniformly random pixel with probability
-//            `outlier_prob`), each report is then lost with probability `miss_prob` (a detector
-//            that sees nothing), the rest go to consensus (vision/consensus.h, `method`, robust by
-//            default with the play-volume gate) and its positions — the raw stream — into
+//            `detection_outlier_prob`), each report is then lost with probability
+//            `detection_miss_prob` (a detector that sees nothing), the rest go to consensus
+//            (vision/consensus.h, `consensus`, robust by default with the play-volume gate) and its positions — the raw stream — into
 //            core/ball/ball_tracker.h gated by the physics forecaster (or the EKF) — the tracked stream:
 //            the positions the tracker accepts, including the bootstrap window's inliers.
 // A position is gross if it is more than `gross_error_cm` from the true ball at that frame; a raw
@@ -23,8 +23,9 @@
 //            experiments/lab/forecast_data.h with spin up to `flights.spin_max_rad_s` about a random
 //            axis, until the floor or `flights.max_steps` frames.
 // Vision and rig: experiments/lab/forecast_vision.h (empty `rig` = the world's 4-camera ceiling rig).
-// Params (strict): outlier_prob, miss_prob, noise_px, epsilon_px, method, gate_m{min, max},
-// gross_error_cm, rig, flights{source, dataset, floor_z_m, spin_max_rad_s, max_steps},
+// Params (strict): detection_outlier_prob, detection_miss_prob, pixel_noise_px, epsilon_px,
+// consensus, gate_m{min, max}, gross_error_cm, rig,
+// flights{source, dataset, floor_z_m, spin_max_rad_s, max_steps},
 // tracker{forecaster, fit_points, noise_std_m, gate_chi2, bootstrap_frames, bootstrap_max_dropped,
 // bootstrap_max_rms_m, lost_after}.
 #include <algorithm>
@@ -102,7 +103,7 @@ enum Metric {
 class TrackerReliability final : public Experiment {
  public:
   explicit TrackerReliability(const Params& p) {
-    vision_ = GeometricVisionConfig::read(p);
+    vision_ = readGeometricVisionConfig(p);
     gross_m_ = 0.01 * p.number("gross_error_cm", 10.0, 0.0);
 
     const Params f = p.section("flights");

@@ -17,14 +17,15 @@
 //            frames from makeRng(train_seed) as table_3_1_rendered, or loaded from `classifier`),
 //            then consensus.
 //   geometric: experiments/lab/forecast_vision.h with `vision.*` (by default the values meant for
-//            fig_4_3's spin dataset: 1.3 px noise, outlier_prob 0.05, miss_prob 0.05, robust
-//            consensus with the play-volume gate). Its per-camera reports are needed, so the
-//            runner repeats GeometricVision's steps (simulateDetections, then each report lost
-//            with miss_prob, then consensus) and checks on every frame that the position equals
+//            the forecasting experiments' spin dataset: 1.3 px noise, detection_outlier_prob
+//            0.05, detection_miss_prob 0.05, robust consensus with the play-volume gate). Its
+//            per-camera reports are needed, so the runner repeats GeometricVision's steps
+//            (simulateDetections, then each report lost with detection_miss_prob, then
+//            consensus) and checks on every frame that the position equals
 //            GeometricVision::observe from the same generator state, bit for bit (a runner
 //            error otherwise).
-// Both pipelines use vision.method, epsilon_px and gate_m for consensus; noise_px, outlier_prob and
-// miss_prob concern the geometric one only.
+// Both pipelines use vision.consensus, epsilon_px and gate_m for consensus; pixel_noise_px,
+// detection_outlier_prob and detection_miss_prob concern the geometric one only.
 //
 // Per camera and frame: in view = the true centre projects inside the image (the label of
 // experiments/lab/vision_rendered.h and the "visible" of vision/detection_sim.h); a report is an
@@ -32,13 +33,13 @@
 // outlier. hidden (rendered only) = in view but the line of sight to the centre is blocked by a
 // drawn geom (table, net, arm, gun). 3D: a position is gross if > gross_error_cm off.
 // Result row per pipeline: detection_rate = inlier reports / in-view camera-frames;
-// outlier_rate = outlier reports / camera-frames (the unit of GeometricVision's outlier_prob);
+// outlier_rate = outlier reports / camera-frames (the unit of GeometricVision's detection_outlier_prob);
 // inlier pixel error (distance to the projected truth): median, sd, and px_sigma_axis =
-// sqrt(mean(du^2 + dv^2) / 2), the per-axis Gaussian sigma it corresponds to (what noise_px is),
+// sqrt(mean(du^2 + dv^2) / 2), the per-axis Gaussian sigma it corresponds to (what pixel_noise_px is),
 // px_bias_{u,v}_px; position_rate = frames with a 3D position / frames; error_cm mean/sd/median
 // over non-gross positions; gross_rate = gross / positions. The geometric parameters that would
-// reproduce a row: fit_noise_px = px_sigma_axis, fit_miss_prob = 1 - detection_rate -
-// outlier_rate and fit_outlier_prob = outlier_rate / (detection_rate + outlier_rate), from
+// reproduce a row: fit_pixel_noise_px = px_sigma_axis, fit_detection_miss_prob = 1 - detection_rate -
+// outlier_rate and fit_detection_outlier_prob = outlier_rate / (detection_rate + outlier_rate), from
 // detection = (1 - p_o)(1 - p_m) and outlier = p_o (1 - p_m) when the ball is in view of every
 // camera (the geometric row therefore recovers its own parameters, up to the frames with the ball
 // out of some camera's view).
@@ -128,7 +129,7 @@ class VisionAgreement final : public Experiment {
     frame_stride_ = static_cast<int>(p.integer("frame_stride", 1, 1, 100000));
     outlier_px_ = p.number("outlier_px", 10.0, 1e-6);
     gross_m_ = 0.01 * p.number("gross_error_cm", 10.0, 1e-6);
-    vision_ = GeometricVisionConfig::read(p.section("vision"));
+    vision_ = readGeometricVisionConfig(p.section("vision"));
     if (!vision_.rig_path.empty()) {
       p.fail("vision", "vision.rig is not allowed: both pipelines see the scene's 4 cameras");
     }
@@ -136,7 +137,7 @@ class VisionAgreement final : public Experiment {
     train_frames_ = static_cast<int>(p.integer("train_frames", 40, 1, 100000));
     train_seed_ = static_cast<std::uint64_t>(p.integer("train_seed", 1, 0));
     detector_options_ = readDetectorOptions(p.section("detector"));
-    options_.method = vision_.method;
+    options_.method = vision_.consensus;
     options_.epsilon_px = vision_.epsilon_px;
     options_.workspace_W = vision_.gate_W;
   }
@@ -237,45 +238,12 @@ class VisionAgreement final : public Experiment {
   }
 
   std::vector<ResultRow> aggregate(const std::vector<TrialRecord>& trials) const override {
-    // Per-flight sums (clusters), in flight order.
-    enum Sum {
-      sFrames, sCameraFrames, sInView, sHidden, sInlier, sOutlier, sPositions, sGross,
-      sNonGross, sErrorSum, sCount
-    };
-    std::map<int, std::vector<double>> per_flight;
-    std::vector<double> radial_px, du_px, dv_px, error_cm;
-    for (const TrialRecord& t : trials) {
-      if (t[kValid] != 1.0) continue;
-      std::vector<double>& s = per_flight[static_cast<int>(t[kFlight])];
-      s.resize(sCount, 0.0);
-      s[sFrames] += 1;
-      for (int c = 0; c < kCameras; ++c) {
-        s[sCameraFrames] += 1;
-        const bool in_view = t[cameraIndex(c, kInView)] == 1.0;
-        s[sInView] += in_view;
-        s[sHidden] += in_view && t[cameraIndex(c, kHidden)] == 1.0;
-        if (t[cameraIndex(c, kReported)] == 1.0) {
-          s[sInlier] += t[cameraIndex(c, kInlier)];
-          s[sOutlier] += t[cameraIndex(c, kOutlier)];
-          if (t[cameraIndex(c, kInlier)] == 1.0) {
-            const double du = t[cameraIndex(c, kDu)], dv = t[cameraIndex(c, kDv)];
-            du_px.push_back(du);
-            dv_px.push_back(dv);
-            radial_px.push_back(std::hypot(du, dv));
-          }
-        }
-      }
-      if (t[kTailStart + kPosition] == 1.0) {
-        s[sPositions] += 1;
-        if (t[kTailStart + kGross] == 1.0) {
-          s[sGross] += 1;
-        } else {
-          s[sNonGross] += 1;
-          s[sErrorSum] += t[kTailStart + kError];
-          error_cm.push_back(t[kTailStart + kError]);
-        }
-      }
-    }
+    const AgreementSums sums = sumPerFlight(trials);
+    const std::map<int, std::vector<double>>& per_flight = sums.per_flight;
+    const std::vector<double>& radial_px = sums.radial_px;
+    const std::vector<double>& du_px = sums.du_px;
+    const std::vector<double>& dv_px = sums.dv_px;
+    const std::vector<double>& error_cm = sums.error_cm;
     auto column = [&](Sum k) {
       std::vector<double> v;
       for (const auto& [flight, s] : per_flight) v.push_back(s[k]);
@@ -319,13 +287,61 @@ class VisionAgreement final : public Experiment {
     row.add("error_std_cm", orNaN(error_cm, stddev));
     row.add("error_median_cm", medianOf(error_cm));
     addRatio("gross_rate", sGross, sPositions, true);
-    row.add("fit_noise_px", sigma_axis);
-    row.add("fit_miss_prob", 1.0 - detection - outlier);
-    row.add("fit_outlier_prob", outlier / (detection + outlier));
+    row.add("fit_pixel_noise_px", sigma_axis);
+    row.add("fit_detection_miss_prob", 1.0 - detection - outlier);
+    row.add("fit_detection_outlier_prob", outlier / (detection + outlier));
     return {row};
   }
 
  private:
+  // Per-flight sums (clusters), in flight order, and the pooled inlier pixel offsets and
+  // non-gross errors.
+  enum Sum {
+    sFrames, sCameraFrames, sInView, sHidden, sInlier, sOutlier, sPositions, sGross,
+    sNonGross, sErrorSum, sCount
+  };
+  struct AgreementSums {
+    std::map<int, std::vector<double>> per_flight;  // flight -> Sum-indexed sums
+    std::vector<double> radial_px, du_px, dv_px, error_cm;
+  };
+
+  static AgreementSums sumPerFlight(const std::vector<TrialRecord>& trials) {
+    AgreementSums out;
+    for (const TrialRecord& t : trials) {
+      if (t[kValid] != 1.0) continue;
+      std::vector<double>& s = out.per_flight[static_cast<int>(t[kFlight])];
+      s.resize(sCount, 0.0);
+      s[sFrames] += 1;
+      for (int c = 0; c < kCameras; ++c) {
+        s[sCameraFrames] += 1;
+        const bool in_view = t[cameraIndex(c, kInView)] == 1.0;
+        s[sInView] += in_view;
+        s[sHidden] += in_view && t[cameraIndex(c, kHidden)] == 1.0;
+        if (t[cameraIndex(c, kReported)] == 1.0) {
+          s[sInlier] += t[cameraIndex(c, kInlier)];
+          s[sOutlier] += t[cameraIndex(c, kOutlier)];
+          if (t[cameraIndex(c, kInlier)] == 1.0) {
+            const double du = t[cameraIndex(c, kDu)], dv = t[cameraIndex(c, kDv)];
+            out.du_px.push_back(du);
+            out.dv_px.push_back(dv);
+            out.radial_px.push_back(std::hypot(du, dv));
+          }
+        }
+      }
+      if (t[kTailStart + kPosition] == 1.0) {
+        s[sPositions] += 1;
+        if (t[kTailStart + kGross] == 1.0) {
+          s[sGross] += 1;
+        } else {
+          s[sNonGross] += 1;
+          s[sErrorSum] += t[kTailStart + kError];
+          out.error_cm.push_back(t[kTailStart + kError]);
+        }
+      }
+    }
+    return out;
+  }
+
   // The scene as recorded, rendered, and the detector's report per camera; marks hidden views.
   void renderAndDetect(const std::vector<Eigen::Vector3d>& path, const Eigen::Vector3d& p_W,
                        TrialRecord* r, std::vector<vision::Observation>* obs) const {
@@ -369,11 +385,11 @@ class VisionAgreement final : public Experiment {
   void simulate(const Eigen::Vector3d& p_W, std::mt19937_64& rng,
                 std::vector<vision::Observation>* obs) const {
     thread_local vision::SimulatedDetections detections;
-    vision::simulateDetections(rig_, p_W, {vision_.noise_px, vision_.outlier_prob}, rng,
+    vision::simulateDetections(rig_, p_W, {vision_.pixel_noise_px, vision_.detection_outlier_prob}, rng,
                                &detections);
     std::uniform_real_distribution<double> unit(0.0, 1.0);
     for (const vision::Observation& o : detections.observations) {
-      if (unit(rng) >= vision_.miss_prob) obs->push_back(o);
+      if (unit(rng) >= vision_.detection_miss_prob) obs->push_back(o);
     }
   }
 

@@ -41,6 +41,7 @@
 #include <mujoco/mujoco.h>
 
 #include "experiments/harness/experiment.h"
+#include "experiments/harness/renamed_keys.h"
 #include "experiments/harness/stats.h"
 #include "sim/camera_rig.h"
 #include "vision/camera.h"
@@ -68,10 +69,9 @@ Eigen::Vector3d vector3(const Params& p, std::string_view key, const Eigen::Vect
   return {v[0], v[1], v[2]};
 }
 
-Eigen::AlignedBox3d box(const Params& p, std::string_view key, const Eigen::Vector3d& min,
-                        const Eigen::Vector3d& max) {
+Eigen::AlignedBox3d box(const Params& p, std::string_view key, const Eigen::AlignedBox3d& fallback) {
   const Params s = p.section(key);
-  const Eigen::AlignedBox3d b(vector3(s, "min", min), vector3(s, "max", max));
+  const Eigen::AlignedBox3d b(vector3(s, "min", fallback.min()), vector3(s, "max", fallback.max()));
   if (b.isEmpty() || (b.max() - b.min()).minCoeff() <= 0.0) {
     p.fail(key, "expected min < max in every axis");
   }
@@ -137,11 +137,8 @@ struct RigSpec {
 };
 
 // Robot A's reach in front of its base (models/: base at y = -1.92 m, racket at z ~ 1.04 m).
-const Eigen::Vector3d kWorkspaceMin(-0.7, -1.8, 0.85);
-const Eigen::Vector3d kWorkspaceMax(0.7, -0.9, 1.5);
-// The play volume: above the table top, over the table plus a margin for the robots' reach.
-const Eigen::Vector3d kGateMin(-1.0, -2.4, 0.76);
-const Eigen::Vector3d kGateMax(1.0, 2.4, 2.0);
+const Eigen::AlignedBox3d kWorkspace_W(Eigen::Vector3d(-0.7, -1.8, 0.85),
+                                       Eigen::Vector3d(0.7, -0.9, 1.5));
 
 // The thesis's table 3.1 columns first (error over reported positions, its median, gross-error
 // rate among reported positions, failure rate), then intervals and diagnostics. One entry per
@@ -192,7 +189,7 @@ void addTable31Columns(const std::vector<double>& error_cm_all,
 vision::ConsensusOptions consensusOptions(const Params& p) {
   vision::ConsensusOptions options;
   options.epsilon_px = p.number("epsilon_px", 4.0, 1e-6);
-  options.workspace_W = box(p, "gate_m", kGateMin, kGateMax);
+  options.workspace_W = box(p, "gate_m", vision::kTablePlayVolume_W);
   const Params parts = p.section("robust");
   options.cheirality = parts.boolean("cheirality", true);
   options.workspace_gate = parts.boolean("workspace_gate", true);
@@ -204,12 +201,13 @@ class ConsensusAccuracy final : public Experiment {
  public:
   explicit ConsensusAccuracy(const Params& p)
       : rig_spec_(p, static_cast<int>(p.integer("cameras", 4, 2, 1000))) {
+    refuseRenamedKeys(p, kRenamedVisionKeys);
     options_ = consensusOptions(p);
-    options_.method = vision::parseConsensusMethod(p.choice("method", {"alg7", "robust"}));
-    sim_.noise_px = p.number("noise_px", 1.3, 0.0);
-    sim_.outlier_prob = p.number("outlier_prob", 0.0, 0.0, 1.0);
+    options_.method = vision::parseConsensusMethod(p.choice("consensus", {"alg7", "robust"}));
+    sim_.noise_px = p.number("pixel_noise_px", 1.3, 0.0);
+    sim_.outlier_prob = p.number("detection_outlier_prob", 0.0, 0.0, 1.0);
     gross_error_cm_ = p.number("gross_error_cm", 10.0, 0.0);
-    workspace_W_ = box(p, "workspace_m", kWorkspaceMin, kWorkspaceMax);
+    workspace_W_ = box(p, "workspace_m", kWorkspace_W);
   }
 
   std::vector<MetricSpec> metrics() const override {
@@ -263,6 +261,9 @@ class ConsensusAccuracy final : public Experiment {
   std::unique_ptr<vision::ConsensusModel> model_;
 };
 
+// The rendered mode serves both consensus methods from one frame, so it has no `consensus` key.
+constexpr RenamedKey kRenamedRenderedKeys[] = {{"outlier_probs", "detection_outlier_probs"}};
+
 class RenderedConsensusAccuracy final : public Experiment {
  public:
   static constexpr int kMethods = 2;  // alg7, robust
@@ -271,11 +272,14 @@ class RenderedConsensusAccuracy final : public Experiment {
   explicit RenderedConsensusAccuracy(const Params& p) {
     cameras_ = static_cast<int>(p.integer("cameras", 4, 2, 1000));
     options_ = consensusOptions(p);
-    outlier_probs_ = p.numbers("outlier_probs", std::vector<double>{0.01, 0.05, 0.1, 0.25, 0.5},
-                               0.0, 1.0);
-    if (outlier_probs_.empty()) p.fail("outlier_probs", "expected at least one probability");
+    refuseRenamedKeys(p, kRenamedRenderedKeys);
+    outlier_probs_ = p.numbers("detection_outlier_probs",
+                               std::vector<double>{0.01, 0.05, 0.1, 0.25, 0.5}, 0.0, 1.0);
+    if (outlier_probs_.empty()) {
+      p.fail("detection_outlier_probs", "expected at least one probability");
+    }
     gross_error_cm_ = p.number("gross_error_cm", 10.0, 0.0);
-    workspace_W_ = box(p, "workspace_m", kWorkspaceMin, kWorkspaceMax);
+    workspace_W_ = box(p, "workspace_m", kWorkspace_W);
     classifier_path_ = p.has("classifier") ? p.path("classifier") : "";
     train_frames_ = static_cast<int>(p.integer("train_frames", 40, 1, 100000));
     train_seed_ = static_cast<std::uint64_t>(p.integer("train_seed", 1, 0));
@@ -321,6 +325,54 @@ class RenderedConsensusAccuracy final : public Experiment {
     model_ = std::make_unique<vision::ConsensusModel>(rig_);
   }
 
+  // A rendered frame's detections per camera, each marked whether it is the ball: within two
+  // projected radii of the true centre (the criterion of `ttlab train detector`).
+  struct FrameDetections {
+    std::vector<std::optional<Eigen::Vector2d>> found;
+    std::vector<bool> is_ball;
+    int visible = 0, hidden = 0, ball_detections = 0, false_detections = 0;
+    double centroid_px = 0.0;  // summed over the ball detections
+    std::vector<vision::Matrix34d> ball_P;  // the cameras of the ball detections
+    std::vector<Eigen::Vector2d> ball_uv;
+  };
+
+  FrameDetections detectInImages(RenderedLab& lab, const std::vector<cv::Mat>& images,
+                                 const Eigen::Vector3d& p_W) const {
+    FrameDetections d;
+    d.found.resize(cameras_);
+    d.is_ball.assign(cameras_, false);
+    vision::BallDetector detector(classifier_, detector_options_);
+    // A camera's line of sight to the ball centre may be blocked by a drawn geom (geom groups
+    // 0-2, what the renderer shows): the resting arm, mostly. Counted to explain misses.
+    const mjModel* m = lab.world().model();
+    const mjtByte drawn_groups[mjNGROUP] = {1, 1, 1, 0, 0, 0};
+    const int ball_body = m->geom_bodyid[lab.world().ballGeom()];
+    for (int i = 0; i < cameras_; ++i) {
+      const vision::BallLabel label = lab.label(i, p_W);
+      d.visible += label.radius_px > 0;
+      if (label.radius_px > 0) {
+        const Eigen::Vector3d c_W = rig_.cameras[i].centre_W();
+        const Eigen::Vector3d ray_W = p_W - c_W;
+        int geom = -1;
+        mj_ray(m, lab.world().data(), c_W.data(), ray_W.data(), drawn_groups, 1, -1, &geom);
+        d.hidden += geom >= 0 && m->geom_bodyid[geom] != ball_body;
+      }
+      if (const auto r = detector.detect(images[i])) {
+        d.found[i] = Eigen::Vector2d(r->u_px, r->v_px);
+        d.is_ball[i] = label.radius_px > 0 && std::hypot(r->u_px - label.u_px, r->v_px - label.v_px) <=
+                                                2.0 * label.radius_px;
+        d.ball_detections += d.is_ball[i];
+        d.false_detections += !d.is_ball[i];
+        if (d.is_ball[i]) {
+          d.centroid_px += std::hypot(r->u_px - label.u_px, r->v_px - label.v_px);
+          d.ball_P.push_back(rig_.cameras[i].P());
+          d.ball_uv.push_back(*d.found[i]);
+        }
+      }
+    }
+    return d;
+  }
+
   TrialRecord runTrial(std::int64_t, std::mt19937_64& rng) const override {
     // One lab per thread (it owns an OSMesa context), rebuilt when a cell with another camera
     // count comes to this thread.
@@ -333,43 +385,11 @@ class RenderedConsensusAccuracy final : public Experiment {
     const Eigen::Vector3d p_W = vision::uniformInBox(workspace_W_, rng);
     lab->renderBallAt(p_W, &images);
 
-    // The detector's own reports, each marked whether it is the ball: within two projected radii
-    // of the true centre (the criterion of `ttlab train detector`).
-    vision::BallDetector detector(classifier_, detector_options_);
-    std::vector<std::optional<Eigen::Vector2d>> found(cameras_);
-    std::vector<bool> is_ball(cameras_, false);
-    // A camera's line of sight to the ball centre may be blocked by a drawn geom (geom groups
-    // 0-2, what the renderer shows): the resting arm, mostly. Counted to explain misses.
-    const mjModel* m = lab->world().model();
-    const mjtByte drawn_groups[mjNGROUP] = {1, 1, 1, 0, 0, 0};
-    const int ball_body = m->geom_bodyid[lab->world().ballGeom()];
-    int visible = 0, hidden = 0, ball_detections = 0, false_detections = 0;
-    double centroid_px = 0.0;
-    std::vector<vision::Matrix34d> ball_P;
-    std::vector<Eigen::Vector2d> ball_uv;
-    for (int i = 0; i < cameras_; ++i) {
-      const vision::BallLabel label = lab->label(i, p_W);
-      visible += label.radius_px > 0;
-      if (label.radius_px > 0) {
-        const Eigen::Vector3d c_W = rig_.cameras[i].centre_W();
-        const Eigen::Vector3d ray_W = p_W - c_W;
-        int geom = -1;
-        mj_ray(m, lab->world().data(), c_W.data(), ray_W.data(), drawn_groups, 1, -1, &geom);
-        hidden += geom >= 0 && m->geom_bodyid[geom] != ball_body;
-      }
-      if (const auto r = detector.detect(images[i])) {
-        found[i] = Eigen::Vector2d(r->u_px, r->v_px);
-        is_ball[i] = label.radius_px > 0 && std::hypot(r->u_px - label.u_px, r->v_px - label.v_px) <=
-                                                2.0 * label.radius_px;
-        ball_detections += is_ball[i];
-        false_detections += !is_ball[i];
-        if (is_ball[i]) {
-          centroid_px += std::hypot(r->u_px - label.u_px, r->v_px - label.v_px);
-          ball_P.push_back(rig_.cameras[i].P());
-          ball_uv.push_back(*found[i]);
-        }
-      }
-    }
+    const FrameDetections det = detectInImages(*lab, images, p_W);
+    const std::vector<std::optional<Eigen::Vector2d>>& found = det.found;
+    const std::vector<bool>& is_ball = det.is_ball;
+    const std::vector<vision::Matrix34d>& ball_P = det.ball_P;
+    const std::vector<Eigen::Vector2d>& ball_uv = det.ball_uv;
     // The detector alone: every true detection triangulated together. Its signed error is the
     // part of the error that more cameras cannot average away if it is common to all views.
     const auto p_det = ball_P.size() >= 2 ? vision::triangulate(ball_P, ball_uv) : std::nullopt;
@@ -413,16 +433,16 @@ class RenderedConsensusAccuracy final : public Experiment {
       }
       record.push_back(inliers < 2 ? 1.0 : 0.0);
     }
-    record.push_back(visible);
-    record.push_back(hidden);
-    record.push_back(ball_detections);
-    record.push_back(false_detections);
-    record.push_back(ball_detections > 0 ? centroid_px / ball_detections : nan);
+    record.push_back(det.visible);
+    record.push_back(det.hidden);
+    record.push_back(det.ball_detections);
+    record.push_back(det.false_detections);
+    record.push_back(det.ball_detections > 0 ? det.centroid_px / det.ball_detections : nan);
     for (int k = 0; k < 3; ++k) record.push_back(bias_cm(k));
     return record;
   }
 
-  // One row per (method, p_o): method, outlier_prob, the geometric mode's columns, then per
+  // One row per (consensus, p_o): consensus, detection_outlier_prob, the geometric mode's columns, then per
   // frame the cameras whose view of the ball centre is blocked, and the detector's reports that
   // are the ball (ball_detections) or are not (false_detections), before outliers; the mean
   // distance of a true detection to the projected centre (centroid_error_px) and the mean signed
@@ -440,8 +460,8 @@ class RenderedConsensusAccuracy final : public Experiment {
       for (int k = 0; k < static_cast<int>(outlier_probs_.size()); ++k) {
         const int base = k * per_prob + m * kPerPair;
         ResultRow row;
-        row.add("method", std::string(m == 0 ? "alg7" : "robust"));
-        row.add("outlier_prob", outlier_probs_[k]);
+        row.add("consensus", std::string(m == 0 ? "alg7" : "robust"));
+        row.add("detection_outlier_prob", outlier_probs_[k]);
         addTable31Columns(column(base), column(base + 1), column(base + 2),
                           column(k * per_prob + kMethods * kPerPair), column(tail), &row);
         row.add("hidden_cameras", mean(column(tail + 1)));
@@ -483,13 +503,14 @@ class ConsensusTiming final : public Experiment {
  public:
   explicit ConsensusTiming(const Params& p)
       : rig_spec_(p, static_cast<int>(p.integer("cameras", 4, 2, 1000))) {
-    options_.method = vision::parseConsensusMethod(p.choice("method", {"alg7", "robust"}));
+    refuseRenamedKeys(p, kRenamedVisionKeys);
+    options_.method = vision::parseConsensusMethod(p.choice("consensus", {"alg7", "robust"}));
     options_.epsilon_px = p.number("epsilon_px", 4.0, 1e-6);
-    options_.workspace_W = box(p, "gate_m", kGateMin, kGateMax);
-    sim_.noise_px = p.number("noise_px", 1.3, 0.0);
-    sim_.outlier_prob = p.number("outlier_prob", 0.1, 0.0, 1.0);
+    options_.workspace_W = box(p, "gate_m", vision::kTablePlayVolume_W);
+    sim_.noise_px = p.number("pixel_noise_px", 1.3, 0.0);
+    sim_.outlier_prob = p.number("detection_outlier_prob", 0.1, 0.0, 1.0);
     repeats_ = static_cast<int>(p.integer("repeats", 200, 1, 1000000));
-    workspace_W_ = box(p, "workspace_m", kWorkspaceMin, kWorkspaceMax);
+    workspace_W_ = box(p, "workspace_m", kWorkspace_W);
   }
 
   std::vector<MetricSpec> metrics() const override {
@@ -540,7 +561,7 @@ class RacketTracking final : public Experiment {
     train_frames_ = static_cast<int>(p.integer("train_frames", 40, 1, 100000));
     frame_period_s_ = p.number("frame_period_s", 1.0 / 30.0, 1e-4, 10.0);
     options_.epsilon_px = p.number("epsilon_px", 4.0, 1e-6);
-    options_.workspace_W = box(p, "gate_m", kGateMin, kGateMax);
+    options_.workspace_W = box(p, "gate_m", vision::kTablePlayVolume_W);
     gross_error_cm_ = p.number("gross_error_cm", 10.0, 0.0);
     bin_cm_ = p.number("bin_cm", 1.0, 1e-3);
     max_cm_ = p.number("histogram_max_cm", 40.0, 1e-3);

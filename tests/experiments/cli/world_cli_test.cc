@@ -27,7 +27,7 @@ TEST(RecordCli, DatasetRoundTripsAndIsConsistent) {
   writeText(dir / "record.yaml",
             "seed: 7\ntrajectories: 4\nduration_s: 1.5\n"
             "gun: {topspin_radps: {mean: 0, uniform: 50}, speed_mps: {mean: 6.0, normal: 0.1}}\n"
-            "vision: {enabled: true, outlier_prob: 0.05}\n");
+            "vision: {enabled: true, detection_outlier_prob: 0.05}\n");
   const testing::CommandResult r =
       testing::runTtlab("record " + (dir / "record.yaml") + " --out " + (dir / "ds"));
   ASSERT_EQ(r.code, 0) << r.output;

@@ -3,7 +3,10 @@
 #include <cmath>
 #include <map>
 #include <string>
+#include <tuple>
+#include <vector>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "experiments/harness/harness.h"
@@ -156,6 +159,20 @@ TEST(Fig44Test, ErrorFallsWithMoreObservationsAndRunsAreDeterministic) {
   EXPECT_GT(e["physics15"], e["physics30"]);
   // (The EKF, tuned with 1 m^2/s^3 of process noise for spin, did not improve from 15 to 30
   // observations here: 11.0 vs 12.9 cm; not asserted.)
+}
+
+TEST(ForecastAccuracyTest, ThesisIdNamesAreRefusedWithTheDescriptiveNames) {
+  for (const auto& [config, old_name, new_name] :
+       std::vector<std::tuple<std::string, std::string, std::string>>{
+           {"fig_4_3.yaml", "fig_4_3", "forecast_error_vs_horizon"},
+           {"fig_4_4.yaml", "fig_4_4", "forecast_error_vs_observations"}}) {
+    RunOptions options;
+    options.config_path = std::string(TTLAB_TEST_SOURCE_DIR) + "/configs/" + config;
+    options.overrides = {"experiment=" + old_name};
+    EXPECT_THAT([&] { resolveConfig(options); },
+                ::testing::ThrowsMessage<ConfigError>(::testing::HasSubstr(
+                    "experiment \"" + old_name + "\" was renamed: use experiment: " + new_name)));
+  }
 }
 
 }  // namespace

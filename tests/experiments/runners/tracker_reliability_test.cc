@@ -17,7 +17,7 @@ TEST(TrackerReliabilityTest, TrackedStreamHasNoGrossErrorsAt25PercentOutliers) {
   RunOptions options;
   options.config_path = std::string(TTLAB_TEST_SOURCE_DIR) + "/configs/tracker_reliability.yaml";
   options.out_dir = dir.str();
-  options.overrides = {"trials=60", "sweep.outlier_prob=[0.25]", "params.flights.source=physics"};
+  options.overrides = {"trials=60", "sweep.detection_outlier_prob=[0.25]", "params.flights.source=physics"};
   options.jobs = 2;
   options.progress = false;
   const RunSummary s = runExperimentConfig(options);

@@ -87,9 +87,9 @@ TEST(VisionAgreementTest, GeometricRecoversItsParametersAndRenderedShowsTheDetec
   // The geometric row measures what it simulated (1.3 px, 5% outliers, 5% misses). ~520 in-view
   // camera-frames: the per-axis sigma is estimated to ~3% (1 sd), so 0.15 px is > 3 sd; the
   // outlier and miss estimates have sds of ~0.01 and ~0.016, so 0.04 and 0.06 are ~4 sd.
-  EXPECT_NEAR(columnNumber(geometric, "fit_noise_px"), 1.3, 0.15);
-  EXPECT_NEAR(columnNumber(geometric, "fit_outlier_prob"), 0.05, 0.04);
-  EXPECT_NEAR(columnNumber(geometric, "fit_miss_prob"), 0.05, 0.06);
+  EXPECT_NEAR(columnNumber(geometric, "fit_pixel_noise_px"), 1.3, 0.15);
+  EXPECT_NEAR(columnNumber(geometric, "fit_detection_outlier_prob"), 0.05, 0.04);
+  EXPECT_NEAR(columnNumber(geometric, "fit_detection_miss_prob"), 0.05, 0.06);
   // No bias was simulated: 0.15 px is > 5 sd of a mean of ~500 draws with sd 1.3 px.
   EXPECT_NEAR(columnNumber(geometric, "px_bias_u_px"), 0.0, 0.15);
   EXPECT_NEAR(columnNumber(geometric, "px_bias_v_px"), 0.0, 0.15);
@@ -136,7 +136,7 @@ TEST(VisionAgreementTest, ParamsAreStrict) {
   options.config_path = kConfig;
   options.overrides = {"params.vision.rig=rig.yaml"};
   EXPECT_THROW(resolveConfig(options), ConfigError);
-  options.overrides = {"params.noise_px=1.0"};  // belongs under vision:
+  options.overrides = {"params.pixel_noise_px=1.0"};  // belongs under vision:
   EXPECT_THROW(resolveConfig(options), ConfigError);
   options.overrides = {"sweep.pipeline=[truth]"};
   EXPECT_THROW(resolveConfig(options), ConfigError);

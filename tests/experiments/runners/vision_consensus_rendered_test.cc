@@ -36,7 +36,7 @@ TEST(VisionTable31RenderedTest, RunsEndToEndThroughRenderedImages) {
   // The geometric mode's results.csv columns, all present.
   std::set<std::string> names;
   for (const auto& [k, v] : s.rows[0].columns) names.insert(k);
-  for (const char* c : {"method", "cameras", "outlier_prob", "trials", "error_cm", "error_std_cm",
+  for (const char* c : {"consensus", "cameras", "detection_outlier_prob", "trials", "error_cm", "error_std_cm",
                         "error_median_cm", "gross_error_rate", "failure_rate",
                         "fewer_than_two_inliers_rate", "visible_cameras"}) {
     EXPECT_TRUE(names.count(c)) << c;
@@ -45,7 +45,7 @@ TEST(VisionTable31RenderedTest, RunsEndToEndThroughRenderedImages) {
   std::map<std::string, std::map<int, const ResultRow*>> rows;  // method -> p_o in % -> row
   for (const ResultRow& row : s.rows) {
     EXPECT_EQ(testing::columnNumber(row, "cameras"), 4.0);
-    rows[testing::columnText(row, "method")][static_cast<int>(std::lround(100 * testing::columnNumber(row, "outlier_prob")))] =
+    rows[testing::columnText(row, "consensus")][static_cast<int>(std::lround(100 * testing::columnNumber(row, "detection_outlier_prob")))] =
         &row;
   }
   ASSERT_EQ(rows.size(), 2u);
@@ -89,8 +89,8 @@ TEST(VisionTable31RenderedTest, RunsEndToEndThroughRenderedImages) {
 TEST(VisionTable31RenderedTest, RejectsParamsOfTheOtherMode) {
   // Strict params: a key the rendered mode does not read is an error, and vice versa.
   for (const std::string& bad :
-       {std::string("params.noise_px=1.3"), std::string("params.method=alg7"),
-        std::string("params.outlier_prob=0.1"), std::string("params.rig={source: world}")}) {
+       {std::string("params.pixel_noise_px=1.3"), std::string("params.consensus=alg7"),
+        std::string("params.detection_outlier_prob=0.1"), std::string("params.rig={source: world}")}) {
     RunOptions options;
     options.config_path = kConfig;
     options.overrides = {bad};

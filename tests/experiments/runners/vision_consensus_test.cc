@@ -3,7 +3,10 @@
 #include <cmath>
 #include <map>
 #include <string>
+#include <utility>
+#include <vector>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "experiments/harness/harness.h"
@@ -29,7 +32,7 @@ class Table31Test : public ::testing::Test {
     options.progress = false;
     summary_ = new RunSummary(runExperimentConfig(options));
     for (const ResultRow& row : summary_->rows) {
-      const std::string key = testing::columnText(row, "method") + "/" + std::to_string(static_cast<int>(testing::columnNumber(row, "cameras"))) + "/" + std::to_string(static_cast<int>(std::lround(100 * testing::columnNumber(row, "outlier_prob"))));
+      const std::string key = testing::columnText(row, "consensus") + "/" + std::to_string(static_cast<int>(testing::columnNumber(row, "cameras"))) + "/" + std::to_string(static_cast<int>(std::lround(100 * testing::columnNumber(row, "detection_outlier_prob"))));
       cells_[key] = {testing::columnNumber(row, "error_cm"), testing::columnNumber(row, "error_median_cm"),
                      testing::columnNumber(row, "gross_error_rate"), testing::columnNumber(row, "failure_rate"),
                      testing::columnNumber(row, "fewer_than_two_inliers_rate")};
@@ -49,7 +52,7 @@ TEST_F(Table31Test, HasEveryCellAndTheThesisColumns) {
   ASSERT_EQ(summary_->rows.size(), 40u);
   std::vector<std::string> names;
   for (const auto& [k, v] : summary_->rows[0].columns) names.push_back(k);
-  const std::vector<std::string> expected = {"method", "cameras", "outlier_prob", "trials",
+  const std::vector<std::string> expected = {"consensus", "cameras", "detection_outlier_prob", "trials",
                                              "error_cm", "error_std_cm", "error_median_cm",
                                              "gross_error_rate", "failure_rate"};
   ASSERT_GE(names.size(), expected.size());
@@ -159,6 +162,20 @@ TEST(VisionRacketTrackingTest, TracksTheBallOnTheRacketThroughRenderedImages) {
   EXPECT_EQ(summaries, 3);
   // Histogram fractions of reported positions sum to one (float rounding only).
   for (const auto& [method, f] : total_fraction) EXPECT_NEAR(f, 1.0, 1e-9) << method;
+}
+
+TEST(VisionConsensusTest, RenamedKeysAreRefusedWithTheirNewNames) {
+  for (const auto& [old_key, new_key] :
+       std::vector<std::pair<std::string, std::string>>{{"noise_px", "pixel_noise_px"},
+                                                        {"outlier_prob", "detection_outlier_prob"},
+                                                        {"method", "consensus"}}) {
+    RunOptions options;
+    options.config_path = std::string(TTLAB_TEST_SOURCE_DIR) + "/configs/table_3_2.yaml";
+    options.overrides = {"params." + old_key + "=1"};
+    EXPECT_THAT([&] { resolveConfig(options); },
+                ::testing::ThrowsMessage<ConfigError>(::testing::HasSubstr(
+                    "params." + old_key + ": " + old_key + " was renamed: use " + new_key)));
+  }
 }
 
 }  // namespace
