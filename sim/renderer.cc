@@ -13,11 +13,7 @@ namespace {
 // OSMesa wants a default framebuffer even though MuJoCo draws into its own offscreen one.
 constexpr int kDefaultFramebufferPx = 16;
 
-}  // namespace
-
-Renderer::Renderer(const mjModel* model, const RenderOptions& options,
-                   const std::vector<std::string>& camera_names)
-    : model_(model), options_(options) {
+void checkRenderOptions(const mjModel* model, const RenderOptions& options) {
   TTLAB_CHECK(model != nullptr, "Renderer", "model is null");
   TTLAB_CHECK(options.width_px > 0 && options.height_px > 0, "Renderer", "image size is ",
               options.width_px, "x", options.height_px, ", expected positive");
@@ -30,6 +26,35 @@ Renderer::Renderer(const mjModel* model, const RenderOptions& options,
               ", expected >= 0 (0: model's)");
   TTLAB_CHECK(options.max_geoms > 0, "Renderer", "max_geoms is ", options.max_geoms,
               ", expected > 0");
+}
+
+// A copy of `model` with this renderer's offscreen buffer size, multisampling, curve tessellation
+// and plane grids (the caller deletes it).
+mjModel* renderModel(const mjModel* model, const RenderOptions& options, int buffer_width_px,
+                     int buffer_height_px) {
+  mjModel* render_model = mj_copyModel(nullptr, model);
+  TTLAB_CHECK(render_model != nullptr, "Renderer", "mj_copyModel failed");
+  render_model->vis.global.offwidth = buffer_width_px;
+  render_model->vis.global.offheight = buffer_height_px;
+  render_model->vis.quality.offsamples = options.msaa_samples;
+  if (options.curve_slices > 0) render_model->vis.quality.numslices = options.curve_slices;
+  if (options.curve_stacks > 0) render_model->vis.quality.numstacks = options.curve_stacks;
+  if (options.plane_grid_m > 0.0) {
+    for (int geom = 0; geom < render_model->ngeom; ++geom) {
+      if (render_model->geom_type[geom] == mjGEOM_PLANE) {
+        render_model->geom_size[3 * geom + 2] = options.plane_grid_m;
+      }
+    }
+  }
+  return render_model;
+}
+
+}  // namespace
+
+Renderer::Renderer(const mjModel* model, const RenderOptions& options,
+                   const std::vector<std::string>& camera_names)
+    : model_(model), options_(options) {
+  checkRenderOptions(model, options);
   TTLAB_CHECK(model->ncam > 0, "Renderer", "model has no cameras");
 
   if (camera_names.empty()) {
@@ -69,20 +94,7 @@ Renderer::Renderer(const mjModel* model, const RenderOptions& options,
 
   // The offscreen buffer size, multisampling, curve tessellation and plane grids are read from
   // the model when the context is made, so a copy carries this renderer's values.
-  mjModel* render_model = mj_copyModel(nullptr, model);
-  TTLAB_CHECK(render_model != nullptr, "Renderer", "mj_copyModel failed");
-  render_model->vis.global.offwidth = buffer_width_px;
-  render_model->vis.global.offheight = buffer_height_px;
-  render_model->vis.quality.offsamples = options.msaa_samples;
-  if (options.curve_slices > 0) render_model->vis.quality.numslices = options.curve_slices;
-  if (options.curve_stacks > 0) render_model->vis.quality.numstacks = options.curve_stacks;
-  if (options.plane_grid_m > 0.0) {
-    for (int geom = 0; geom < render_model->ngeom; ++geom) {
-      if (render_model->geom_type[geom] == mjGEOM_PLANE) {
-        render_model->geom_size[3 * geom + 2] = options.plane_grid_m;
-      }
-    }
-  }
+  mjModel* render_model = renderModel(model, options, buffer_width_px, buffer_height_px);
   mjr_defaultContext(&context_);
   mjr_makeContext(render_model, &context_, mjFONTSCALE_50);
   mj_deleteModel(render_model);

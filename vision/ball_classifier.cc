@@ -242,16 +242,21 @@ BallClassifier BallClassifier::loadText(const std::string& path) {
   return BallClassifier(w, bias);
 }
 
-BallClassifier trainBallClassifier(const std::vector<LabelledImage>& images,
-                                   const TrainingOptions& options, std::mt19937_64& rng,
-                                   TrainingReport* report) {
-  TTLAB_CHECK(!images.empty(), "trainBallClassifier", "no training images");
-  TTLAB_CHECK(options.inner_fraction > 0 && options.outer_fraction >= options.inner_fraction,
-              "trainBallClassifier", "expected 0 < inner_fraction <= outer_fraction");
-  constexpr int D = BallClassifier::kWeights + 1;  // + bias feature
-  // Examples as raw patches (75 bytes each) with a label and a weight.
+namespace {
+
+// Training examples as raw patches (75 bytes each) with a label and an importance weight.
+struct PatchSet {
   std::vector<std::array<std::uint8_t, BallClassifier::kWeights>> patches;
   std::vector<double> y, weight;
+  int positives = 0, negatives = 0;
+};
+
+PatchSet collectPatches(const std::vector<LabelledImage>& images, const TrainingOptions& options,
+                        std::mt19937_64& rng) {
+  PatchSet set;
+  std::vector<std::array<std::uint8_t, BallClassifier::kWeights>>& patches = set.patches;
+  std::vector<double>& y = set.y;
+  std::vector<double>& weight = set.weight;
   auto addPatch = [&](const cv::Mat& rgb, int row, int col, double label, double w) {
     std::array<std::uint8_t, BallClassifier::kWeights> p;
     for (int dy = 0; dy < BallClassifier::kSize; ++dy) {
@@ -266,7 +271,8 @@ BallClassifier trainBallClassifier(const std::vector<LabelledImage>& images,
     y.push_back(label);
     weight.push_back(w);
   };
-  int positives = 0, negatives = 0;
+  int& positives = set.positives;
+  int& negatives = set.negatives;
   for (const LabelledImage& im : images) {
     checkImage(im.rgb, "trainBallClassifier");
     // Positives: every pixel of every ball's inner disc.
@@ -310,6 +316,17 @@ BallClassifier trainBallClassifier(const std::vector<LabelledImage>& images,
   TTLAB_CHECK(positives > 0 && negatives > 0, "trainBallClassifier", "got ", positives,
               " positive and ", negatives, " negative pixels, expected both > 0");
 
+  return set;
+}
+
+// Newton's method with backtracking on the weighted logistic loss; returns the 75 weights, then
+// the bias. Appends each iteration's loss to report->loss.
+Eigen::VectorXd fitLogistic(const PatchSet& set, const TrainingOptions& options,
+                            TrainingReport* report) {
+  constexpr int D = BallClassifier::kWeights + 1;  // + bias feature
+  const auto& patches = set.patches;
+  const std::vector<double>& y = set.y;
+  const std::vector<double>& weight = set.weight;
   const int n = static_cast<int>(patches.size());
   double total_weight = 0.0;
   for (double w : weight) total_weight += w;
@@ -340,11 +357,7 @@ BallClassifier trainBallClassifier(const std::vector<LabelledImage>& images,
     }
     return sum / total_weight + 0.5 * options.l2 * t.head(D - 1).squaredNorm();
   };
-  TrainingReport local;
-  TrainingReport& rep = report != nullptr ? *report : local;
-  rep = TrainingReport{};
-  rep.positives = positives;
-  rep.negatives = negatives;
+  TrainingReport& rep = *report;
   double current = loss(theta);
   rep.loss.push_back(current);
   for (int it = 0; it < options.max_iterations; ++it) {
@@ -388,6 +401,25 @@ BallClassifier trainBallClassifier(const std::vector<LabelledImage>& images,
     rep.loss.push_back(current);
     if (improvement < 1e-9 * std::max(1.0, current)) break;
   }
+  return theta;
+}
+
+}  // namespace
+
+BallClassifier trainBallClassifier(const std::vector<LabelledImage>& images,
+                                   const TrainingOptions& options, std::mt19937_64& rng,
+                                   TrainingReport* report) {
+  TTLAB_CHECK(!images.empty(), "trainBallClassifier", "no training images");
+  TTLAB_CHECK(options.inner_fraction > 0 && options.outer_fraction >= options.inner_fraction,
+              "trainBallClassifier", "expected 0 < inner_fraction <= outer_fraction");
+  const PatchSet set = collectPatches(images, options, rng);
+  TrainingReport local;
+  TrainingReport& rep = report != nullptr ? *report : local;
+  rep = TrainingReport{};
+  rep.positives = set.positives;
+  rep.negatives = set.negatives;
+  const Eigen::VectorXd theta = fitLogistic(set, options, &rep);
+  constexpr int D = BallClassifier::kWeights + 1;
   std::array<double, BallClassifier::kWeights> w;
   for (int k = 0; k < BallClassifier::kWeights; ++k) w[k] = theta(k);
   return BallClassifier(w, theta(D - 1));

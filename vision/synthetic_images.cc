@@ -9,6 +9,40 @@
 
 namespace ttlab::vision {
 
+namespace {
+
+// The ball as a shaded sphere over `img`, anti-aliased by 4x4 supersampling of each pixel's
+// coverage.
+void drawShadedBall(const BallLabel& ball, double light, cv::Mat* img) {
+  const int w = img->cols, h = img->rows;
+  const int r0 = std::max(0, static_cast<int>(ball.v_px - ball.radius_px - 1));
+  const int r1 = std::min(h - 1, static_cast<int>(ball.v_px + ball.radius_px + 1));
+  const int c0 = std::max(0, static_cast<int>(ball.u_px - ball.radius_px - 1));
+  const int c1 = std::min(w - 1, static_cast<int>(ball.u_px + ball.radius_px + 1));
+  for (int r = r0; r <= r1; ++r) {
+    for (int c = c0; c <= c1; ++c) {
+      int inside = 0;
+      for (int sy = 0; sy < 4; ++sy) {
+        for (int sx = 0; sx < 4; ++sx) {
+          const double du = c - 0.375 + 0.25 * sx - ball.u_px;
+          const double dv = r - 0.375 + 0.25 * sy - ball.v_px;
+          inside += du * du + dv * dv <= ball.radius_px * ball.radius_px;
+        }
+      }
+      if (inside == 0) continue;
+      const double a = inside / 16.0;
+      const double shade = light * (0.85 - 0.25 * (r - ball.v_px) / ball.radius_px);
+      cv::Vec3b& px = img->at<cv::Vec3b>(r, c);
+      const double ball_rgb[3] = {255.0 * shade, 140.0 * shade, 26.0 * shade};
+      for (int ch = 0; ch < 3; ++ch) {
+        px[ch] = cv::saturate_cast<std::uint8_t>(a * std::min(255.0, ball_rgb[ch]) + (1 - a) * px[ch]);
+      }
+    }
+  }
+}
+
+}  // namespace
+
 LabelledImage synthesizeBallImage(const SyntheticImageOptions& o, std::mt19937_64& rng) {
   TTLAB_CHECK(o.width_px >= 16 && o.height_px >= 16, "synthesizeBallImage", "image is ",
               o.width_px, "x", o.height_px, ", expected at least 16x16");
@@ -54,33 +88,9 @@ LabelledImage synthesizeBallImage(const SyntheticImageOptions& o, std::mt19937_6
     ball.radius_px = o.min_radius_px + unit(rng) * (o.max_radius_px - o.min_radius_px);
     ball.u_px = ball.radius_px + unit(rng) * (w - 1 - 2 * ball.radius_px);
     ball.v_px = ball.radius_px + unit(rng) * (h - 1 - 2 * ball.radius_px);
-    // Shaded sphere: brightness falls from 1.1 at the top to 0.6 at the bottom, anti-aliased by
-    // 4x4 supersampling of each pixel's coverage.
+    // Shaded sphere: brightness falls from 1.1 at the top to 0.6 at the bottom.
     const double light = 0.85 + 0.3 * unit(rng);
-    const int r0 = std::max(0, static_cast<int>(ball.v_px - ball.radius_px - 1));
-    const int r1 = std::min(h - 1, static_cast<int>(ball.v_px + ball.radius_px + 1));
-    const int c0 = std::max(0, static_cast<int>(ball.u_px - ball.radius_px - 1));
-    const int c1 = std::min(w - 1, static_cast<int>(ball.u_px + ball.radius_px + 1));
-    for (int r = r0; r <= r1; ++r) {
-      for (int c = c0; c <= c1; ++c) {
-        int inside = 0;
-        for (int sy = 0; sy < 4; ++sy) {
-          for (int sx = 0; sx < 4; ++sx) {
-            const double du = c - 0.375 + 0.25 * sx - ball.u_px;
-            const double dv = r - 0.375 + 0.25 * sy - ball.v_px;
-            inside += du * du + dv * dv <= ball.radius_px * ball.radius_px;
-          }
-        }
-        if (inside == 0) continue;
-        const double a = inside / 16.0;
-        const double shade = light * (0.85 - 0.25 * (r - ball.v_px) / ball.radius_px);
-        cv::Vec3b& px = img.at<cv::Vec3b>(r, c);
-        const double ball_rgb[3] = {255.0 * shade, 140.0 * shade, 26.0 * shade};
-        for (int ch = 0; ch < 3; ++ch) {
-          px[ch] = cv::saturate_cast<std::uint8_t>(a * std::min(255.0, ball_rgb[ch]) + (1 - a) * px[ch]);
-        }
-      }
-    }
+    drawShadedBall(ball, light, &img);
     out.balls.push_back(ball);
   }
   if (o.noise_px > 0) {

@@ -101,22 +101,18 @@ void NoSpinFlightModel::positionsAt(const Vector6d& x, double first_offset_s, do
   }
 }
 
-BallStateFit fitBallState(const NoSpinFlightModel& model, std::span<const BallObservation> obs,
-                          const StateFitOptions& o) {
+namespace {
+
+// The newest fit_points valid observations on one side of the last bounce (indices into obs).
+std::vector<int> fitWindow(const NoSpinFlightModel& model, std::span<const BallObservation> obs,
+                           const StateFitOptions& o, int min_points) {
   const char* where = "fitBallState";
-  TTLAB_CHECK(o.poly_degree >= 1 && o.poly_degree <= 5, where, "poly_degree = ", o.poly_degree,
-              ", expected 1..5");
-  TTLAB_CHECK(o.noise_std_m > 0, where, "noise_std_m = ", o.noise_std_m, ", expected > 0");
-  const int min_points = o.poly_degree + 2;
-  TTLAB_CHECK(o.fit_points >= min_points, where, "fit_points = ", o.fit_points,
-              ", expected >= poly_degree + 2 = ", min_points);
   std::vector<int> valid;
   for (std::size_t i = 0; i < obs.size(); ++i) {
     if (obs[i].valid()) valid.push_back(static_cast<int>(i));
   }
   TTLAB_CHECK(static_cast<int>(valid.size()) >= min_points, where, "got ", valid.size(),
               " valid observations, expected at least ", min_points);
-  // Window: the newest fit_points valid observations on one side of the last bounce.
   const int bounce = lastBounce(model, obs, valid);
   int begin = 0, end = static_cast<int>(valid.size());
   if (bounce >= 0) {
@@ -131,20 +127,30 @@ BallStateFit fitBallState(const NoSpinFlightModel& model, std::span<const BallOb
   std::vector<int> window(valid.begin() + begin, valid.begin() + end);
   TTLAB_CHECK(static_cast<int>(window.size()) >= min_points, where, "only ", window.size(),
               " valid observations on one side of the bounce, expected at least ", min_points);
-  const double t_ref = obs[window.front()].t_s;
+  return window;
+}
 
-  // Polynomial least squares with worst-residual rejection.
-  const int d = o.poly_degree;
-  std::vector<char> keep(window.size(), 1);
-  Eigen::MatrixXd coeffs(d + 1, 3);
-  Eigen::MatrixXd normal_inv;
-  int used = static_cast<int>(window.size());
+// Polynomial least squares in tau = t - t_ref over the window, the worst point dropped while it
+// is more than outlier_sigma noise_std_m off (down to min_points points).
+struct PolynomialFit {
+  Eigen::MatrixXd coeffs;      // (degree + 1) x 3
+  Eigen::MatrixXd normal_inv;  // (A^T A)^-1, for the state's covariance
+  std::vector<char> keep;      // per window entry
+  int used = 0;
   int dropped = 0;
+};
+
+PolynomialFit fitPolynomial(std::span<const BallObservation> obs, const std::vector<int>& window,
+                            double t_ref, const StateFitOptions& o, int min_points) {
+  const int d = o.poly_degree;
+  PolynomialFit fit;
+  fit.keep.assign(window.size(), 1);
+  fit.used = static_cast<int>(window.size());
   while (true) {
-    Eigen::MatrixXd A(used, d + 1);
-    Eigen::MatrixXd Y(used, 3);
+    Eigen::MatrixXd A(fit.used, d + 1);
+    Eigen::MatrixXd Y(fit.used, 3);
     for (std::size_t i = 0, r = 0; i < window.size(); ++i) {
-      if (!keep[i]) continue;
+      if (!fit.keep[i]) continue;
       const double tau = obs[window[i]].t_s - t_ref;
       double pw = 1.0;
       for (int j = 0; j <= d; ++j, pw *= tau) A(r, j) = pw;
@@ -152,107 +158,147 @@ BallStateFit fitBallState(const NoSpinFlightModel& model, std::span<const BallOb
       ++r;
     }
     const Eigen::LDLT<Eigen::MatrixXd> ldlt(A.transpose() * A);
-    TTLAB_CHECK(ldlt.info() == Eigen::Success && ldlt.isPositive(), where,
+    TTLAB_CHECK(ldlt.info() == Eigen::Success && ldlt.isPositive(), "fitBallState",
                 "observation times do not determine a degree-", d, " polynomial");
-    coeffs = ldlt.solve(A.transpose() * Y);
-    normal_inv = ldlt.solve(Eigen::MatrixXd::Identity(d + 1, d + 1));
+    fit.coeffs = ldlt.solve(A.transpose() * Y);
+    fit.normal_inv = ldlt.solve(Eigen::MatrixXd::Identity(d + 1, d + 1));
     int worst = -1;
     double worst_err = o.outlier_sigma * o.noise_std_m;
     for (std::size_t i = 0; i < window.size(); ++i) {
-      if (!keep[i]) continue;
+      if (!fit.keep[i]) continue;
       const double tau = obs[window[i]].t_s - t_ref;
       Eigen::Vector3d p = Eigen::Vector3d::Zero();
       double pw = 1.0;
-      for (int j = 0; j <= d; ++j, pw *= tau) p += pw * coeffs.row(j).transpose();
+      for (int j = 0; j <= d; ++j, pw *= tau) p += pw * fit.coeffs.row(j).transpose();
       const double err = (p - obs[window[i]].p_WBall_m).norm();
       if (err > worst_err) {
         worst_err = err;
         worst = static_cast<int>(i);
       }
     }
-    if (worst < 0 || used <= min_points) break;
-    keep[worst] = 0;
-    --used;
-    ++dropped;
+    if (worst < 0 || fit.used <= min_points) break;
+    fit.keep[worst] = 0;
+    --fit.used;
+    ++fit.dropped;
   }
+  return fit;
+}
+
+// The kept observations' frames on one grid of `step` seconds from t_ref (one simulation call
+// samples them all); step = 0 if they are not on one.
+struct FrameGrid {
+  double step = 0.0;
+  std::vector<int> frame;
+};
+
+FrameGrid frameGrid(std::span<const BallObservation> obs, const std::vector<int>& kept,
+                    double t_ref) {
+  FrameGrid g;
+  for (std::size_t i = 1; i < kept.size(); ++i) {
+    const double gap = obs[kept[i]].t_s - obs[kept[i - 1]].t_s;
+    if (gap > 1e-9 && (g.step == 0.0 || gap < g.step)) g.step = gap;
+  }
+  g.frame.resize(kept.size());
+  bool on_grid = g.step > 0.0;
+  for (std::size_t i = 0; i < kept.size() && on_grid; ++i) {
+    const double f = (obs[kept[i]].t_s - t_ref) / g.step;
+    g.frame[i] = static_cast<int>(std::lround(f));
+    on_grid = std::abs(f - g.frame[i]) < 1e-3;
+  }
+  if (!on_grid) g.step = 0.0;
+  return g;
+}
+
+// Gauss-Newton on the flight model from fit->x (central-difference Jacobian); updates fit->x
+// and fit->cov.
+void refineWithPhysics(const NoSpinFlightModel& model, std::span<const BallObservation> obs,
+                       const std::vector<int>& kept, const FrameGrid& g, const StateFitOptions& o,
+                       BallStateFit* fit) {
+  const double var = o.noise_std_m * o.noise_std_m;
+  const int m = static_cast<int>(kept.size());
+  const int frames = g.frame.back() + 1;
+  std::vector<Eigen::Vector3d> p, pp, pm;
+  Eigen::MatrixXd J(3 * m, 6);
+  Eigen::VectorXd r(3 * m);
+  Matrix6d JtJ = Matrix6d::Identity();
+  for (int it = 0; it < o.gauss_newton_iterations; ++it) {
+    model.positionsAt(fit->x, 0.0, g.step, frames, &p);
+    for (int i = 0; i < m; ++i) r.segment<3>(3 * i) = obs[kept[i]].p_WBall_m - p[g.frame[i]];
+    for (int j = 0; j < 6; ++j) {
+      // Central differences: 1 um / 1 um/s keeps truncation and round-off both below 1e-9.
+      const double h = 1e-6;
+      Vector6d xp = fit->x, xm = fit->x;
+      xp[j] += h;
+      xm[j] -= h;
+      model.positionsAt(xp, 0.0, g.step, frames, &pp);
+      model.positionsAt(xm, 0.0, g.step, frames, &pm);
+      for (int i = 0; i < m; ++i) {
+        J.block<3, 1>(3 * i, j) = (pp[g.frame[i]] - pm[g.frame[i]]) / (2 * h);
+      }
+    }
+    JtJ = J.transpose() * J;
+    const Eigen::LDLT<Matrix6d> ldlt(JtJ);
+    if (ldlt.info() != Eigen::Success || !ldlt.isPositive()) break;
+    const Vector6d delta = ldlt.solve(J.transpose() * r);
+    fit->x += delta;
+    fit->cov = var * ldlt.solve(Matrix6d::Identity());
+    if (delta.norm() < 1e-12) break;
+  }
+  fit->cov = 0.5 * (fit->cov + fit->cov.transpose());
+}
+
+// RMS distance of the kept observations from the flight of state x at t_ref.
+double residualRms(const NoSpinFlightModel& model, std::span<const BallObservation> obs,
+                   const std::vector<int>& kept, const FrameGrid& g, double t_ref,
+                   const Vector6d& x) {
+  const bool on_grid = g.step > 0.0;
+  std::vector<Eigen::Vector3d> p;
+  if (on_grid) model.positionsAt(x, 0.0, g.step, g.frame.back() + 1, &p);
+  double sum = 0;
+  for (std::size_t i = 0; i < kept.size(); ++i) {
+    const Eigen::Vector3d pred =
+        on_grid ? p[g.frame[i]] : model.propagate(x, obs[kept[i]].t_s - t_ref).head<3>();
+    sum += (pred - obs[kept[i]].p_WBall_m).squaredNorm();
+  }
+  return std::sqrt(sum / kept.size());
+}
+
+}  // namespace
+
+BallStateFit fitBallState(const NoSpinFlightModel& model, std::span<const BallObservation> obs,
+                          const StateFitOptions& o) {
+  const char* where = "fitBallState";
+  TTLAB_CHECK(o.poly_degree >= 1 && o.poly_degree <= 5, where, "poly_degree = ", o.poly_degree,
+              ", expected 1..5");
+  TTLAB_CHECK(o.noise_std_m > 0, where, "noise_std_m = ", o.noise_std_m, ", expected > 0");
+  const int min_points = o.poly_degree + 2;
+  TTLAB_CHECK(o.fit_points >= min_points, where, "fit_points = ", o.fit_points,
+              ", expected >= poly_degree + 2 = ", min_points);
+  const std::vector<int> window = fitWindow(model, obs, o, min_points);
+  const double t_ref = obs[window.front()].t_s;
+  const PolynomialFit poly = fitPolynomial(obs, window, t_ref, o, min_points);
 
   BallStateFit fit;
   fit.t_s = t_ref;
-  fit.used = used;
-  fit.dropped = dropped;
-  fit.x << coeffs.row(0).transpose(), coeffs.row(1).transpose();
+  fit.used = poly.used;
+  fit.dropped = poly.dropped;
+  fit.x << poly.coeffs.row(0).transpose(), poly.coeffs.row(1).transpose();
   fit.cov.setZero();
   const double var = o.noise_std_m * o.noise_std_m;
   for (int a = 0; a < 3; ++a) {
-    fit.cov(a, a) = var * normal_inv(0, 0);
-    fit.cov(a, a + 3) = fit.cov(a + 3, a) = var * normal_inv(0, 1);
-    fit.cov(a + 3, a + 3) = var * normal_inv(1, 1);
+    fit.cov(a, a) = var * poly.normal_inv(0, 0);
+    fit.cov(a, a + 3) = fit.cov(a + 3, a) = var * poly.normal_inv(0, 1);
+    fit.cov(a + 3, a + 3) = var * poly.normal_inv(1, 1);
   }
-
   std::vector<int> kept;
   for (std::size_t i = 0; i < window.size(); ++i) {
-    if (keep[i]) kept.push_back(window[i]);
+    if (poly.keep[i]) kept.push_back(window[i]);
   }
-  // Gauss-Newton on the flight model needs the kept observations on one frame grid (one
-  // simulation call samples them all); otherwise the polynomial state stands.
-  double step = 0.0;
-  for (std::size_t i = 1; i < kept.size(); ++i) {
-    const double gap = obs[kept[i]].t_s - obs[kept[i - 1]].t_s;
-    if (gap > 1e-9 && (step == 0.0 || gap < step)) step = gap;
-  }
-  std::vector<int> frame(kept.size());
-  bool on_grid = step > 0.0;
-  for (std::size_t i = 0; i < kept.size() && on_grid; ++i) {
-    const double f = (obs[kept[i]].t_s - t_ref) / step;
-    frame[i] = static_cast<int>(std::lround(f));
-    on_grid = std::abs(f - frame[i]) < 1e-3;
-  }
-  auto residual_rms = [&](const Vector6d& x) {
-    std::vector<Eigen::Vector3d> p;
-    if (on_grid) {
-      model.positionsAt(x, 0.0, step, frame.back() + 1, &p);
-    }
-    double sum = 0;
-    for (std::size_t i = 0; i < kept.size(); ++i) {
-      const Eigen::Vector3d pred =
-          on_grid ? p[frame[i]] : model.propagate(x, obs[kept[i]].t_s - t_ref).head<3>();
-      sum += (pred - obs[kept[i]].p_WBall_m).squaredNorm();
-    }
-    return std::sqrt(sum / kept.size());
-  };
-  if (o.refine_with_physics && on_grid) {
-    const int m = static_cast<int>(kept.size());
-    const int frames = frame.back() + 1;
-    std::vector<Eigen::Vector3d> p, pp, pm;
-    Eigen::MatrixXd J(3 * m, 6);
-    Eigen::VectorXd r(3 * m);
-    Matrix6d JtJ = Matrix6d::Identity();
-    for (int it = 0; it < o.gauss_newton_iterations; ++it) {
-      model.positionsAt(fit.x, 0.0, step, frames, &p);
-      for (int i = 0; i < m; ++i) r.segment<3>(3 * i) = obs[kept[i]].p_WBall_m - p[frame[i]];
-      for (int j = 0; j < 6; ++j) {
-        // Central differences: 1 um / 1 um/s keeps truncation and round-off both below 1e-9.
-        const double h = 1e-6;
-        Vector6d xp = fit.x, xm = fit.x;
-        xp[j] += h;
-        xm[j] -= h;
-        model.positionsAt(xp, 0.0, step, frames, &pp);
-        model.positionsAt(xm, 0.0, step, frames, &pm);
-        for (int i = 0; i < m; ++i) {
-          J.block<3, 1>(3 * i, j) = (pp[frame[i]] - pm[frame[i]]) / (2 * h);
-        }
-      }
-      JtJ = J.transpose() * J;
-      const Eigen::LDLT<Matrix6d> ldlt(JtJ);
-      if (ldlt.info() != Eigen::Success || !ldlt.isPositive()) break;
-      const Vector6d delta = ldlt.solve(J.transpose() * r);
-      fit.x += delta;
-      fit.cov = var * ldlt.solve(Matrix6d::Identity());
-      if (delta.norm() < 1e-12) break;
-    }
-    fit.cov = 0.5 * (fit.cov + fit.cov.transpose());
-  }
-  fit.rms_residual_m = residual_rms(fit.x);
+  // Gauss-Newton on the flight model needs the kept observations on one frame grid; otherwise
+  // the polynomial state stands.
+  const FrameGrid grid = frameGrid(obs, kept, t_ref);
+  if (o.refine_with_physics && grid.step > 0.0) refineWithPhysics(model, obs, kept, grid, o, &fit);
+  fit.rms_residual_m = residualRms(model, obs, kept, grid, t_ref, fit.x);
   return fit;
 }
 

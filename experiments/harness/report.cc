@@ -99,149 +99,178 @@ std::string scalarOr(const ConfigValue& plot, const std::string& key, const std:
   return v != nullptr && v->isScalar() ? v->text() : fallback;
 }
 
-std::string drawPlot(const ConfigValue& plot, const ReportInput& input, const std::string& out_dir,
-                     const std::vector<std::string>& match_keys) {
-  const std::string file = scalarOr(plot, "file", "");
-  const std::string x = scalarOr(plot, "x", "");
-  const std::string y = scalarOr(plot, "y", "");
-  if (file.empty() || x.empty() || y.empty()) return "a plot needs file, x and y";
-  for (const std::string& c : {x, y}) {
-    if (!hasColumn(input.columns, c)) {
-      return plot.where().str() + ": plots: " + file + ": no column '" + c + "' in results.csv";
-    }
-  }
+// A plot's keys (report.h); `error` is non-empty if they do not fit the results.
+struct PlotSpec {
+  std::string file, x, y, style;
   std::vector<std::string> series;
-  if (const ConfigValue* s = plot.find("series"); s != nullptr) {
-    if (s->isScalar()) series.push_back(s->text());
-    for (const ConfigValue& item : s->items()) series.push_back(item.text());
+  bool errorbars = false;
+  std::string error;
+};
+
+PlotSpec readPlotSpec(const ConfigValue& plot, const ReportInput& input) {
+  PlotSpec spec;
+  spec.file = scalarOr(plot, "file", "");
+  spec.x = scalarOr(plot, "x", "");
+  spec.y = scalarOr(plot, "y", "");
+  if (spec.file.empty() || spec.x.empty() || spec.y.empty()) {
+    spec.error = "a plot needs file, x and y";
+    return spec;
   }
-  for (const std::string& c : series) {
+  for (const std::string& c : {spec.x, spec.y}) {
     if (!hasColumn(input.columns, c)) {
-      return plot.where().str() + ": plots: " + file + ": no series column '" + c + "'";
+      spec.error = plot.where().str() + ": plots: " + spec.file + ": no column '" + c +
+                   "' in results.csv";
+      return spec;
     }
   }
-  const bool errorbars = scalarOr(plot, "errorbars", "true") == "true" &&
-                         hasColumn(input.columns, y + "_ci95_lo") &&
-                         hasColumn(input.columns, y + "_ci95_hi");
-  const std::string style = scalarOr(plot, "style", "linespoints");
+  if (const ConfigValue* s = plot.find("series"); s != nullptr) {
+    if (s->isScalar()) spec.series.push_back(s->text());
+    for (const ConfigValue& item : s->items()) spec.series.push_back(item.text());
+  }
+  for (const std::string& c : spec.series) {
+    if (!hasColumn(input.columns, c)) {
+      spec.error = plot.where().str() + ": plots: " + spec.file + ": no series column '" + c + "'";
+      return spec;
+    }
+  }
+  spec.errorbars = scalarOr(plot, "errorbars", "true") == "true" &&
+                   hasColumn(input.columns, spec.y + "_ci95_lo") &&
+                   hasColumn(input.columns, spec.y + "_ci95_hi");
+  spec.style = scalarOr(plot, "style", "linespoints");
+  return spec;
+}
 
-  // Group rows by series label, keeping first-appearance order.
+// Points (x, y[, y_lo, y_hi]) per series label, labels in first-appearance order.
+struct PlotSeries {
   std::vector<std::string> labels;
-  std::map<std::string, std::vector<std::vector<std::string>>> groups;
+  std::map<std::string, std::vector<std::vector<std::string>>> points;
+};
+
+PlotSeries resultSeries(const PlotSpec& spec, const ReportInput& input, bool* numeric_x) {
+  PlotSeries out;
   for (const auto& fields : input.rows) {
     std::string label;
-    for (const std::string& c : series) {
+    for (const std::string& c : spec.series) {
       label += (label.empty() ? "" : ", ") + c + "=" + fieldOf(input.columns, fields, c);
     }
-    if (label.empty()) label = y;
-    if (!groups.count(label)) labels.push_back(label);
+    if (label.empty()) label = spec.y;
+    if (!out.points.count(label)) out.labels.push_back(label);
     double yv = 0.0;
-    if (!parseNumber(fieldOf(input.columns, fields, y), &yv)) continue;
-    std::vector<std::string> point = {fieldOf(input.columns, fields, x),
-                                      fieldOf(input.columns, fields, y)};
-    if (errorbars) {
-      point.push_back(fieldOf(input.columns, fields, y + "_ci95_lo"));
-      point.push_back(fieldOf(input.columns, fields, y + "_ci95_hi"));
+    if (!parseNumber(fieldOf(input.columns, fields, spec.y), &yv)) continue;
+    std::vector<std::string> point = {fieldOf(input.columns, fields, spec.x),
+                                      fieldOf(input.columns, fields, spec.y)};
+    if (spec.errorbars) {
+      point.push_back(fieldOf(input.columns, fields, spec.y + "_ci95_lo"));
+      point.push_back(fieldOf(input.columns, fields, spec.y + "_ci95_hi"));
     }
-    groups[label].push_back(point);
+    out.points[label].push_back(point);
   }
-  bool numeric_x = true;
-  for (const auto& [label, points] : groups) {
+  *numeric_x = true;
+  for (const auto& [label, points] : out.points) {
     for (const auto& p : points) {
       double v = 0.0;
-      numeric_x = numeric_x && parseNumber(p[0], &v);
+      *numeric_x = *numeric_x && parseNumber(p[0], &v);
     }
   }
-  // Reference points with the same series and x keys.
-  std::vector<std::string> ref_labels;
-  std::map<std::string, std::vector<std::pair<std::string, std::string>>> ref_points;
-  const bool show_reference = scalarOr(plot, "reference", "true") == "true";
-  if (show_reference && input.reference != nullptr) {
-    if (const ConfigValue* rows = input.reference->find("rows"); rows != nullptr) {
-      for (const ConfigValue& r : rows->items()) {
-        const ConfigValue* yv = r.find(y);
-        const ConfigValue* xv = r.find(x);
-        if (yv == nullptr || xv == nullptr) continue;
-        std::string label;
-        bool complete = true;
-        for (const std::string& c : series) {
-          const ConfigValue* sv = r.find(c);
-          if (sv == nullptr) {
-            complete = complete && !isMatchKey(match_keys, c);
-            continue;
-          }
-          label += (label.empty() ? "" : ", ") + c + "=" + sv->text();
-        }
-        if (!complete) continue;
-        label = "thesis" + (label.empty() ? std::string() : " " + label);
-        if (!ref_points.count(label)) ref_labels.push_back(label);
-        ref_points[label].emplace_back(xv->text(), yv->text());
-      }
-    }
-  }
+  return out;
+}
 
-  const std::string stem = std::filesystem::path(file).stem().string();
-  std::string data;
-  std::string plot_cmd;
-  int block = 0;
-  const std::string data_path = out_dir + "/" + stem + ".dat";
-  auto sortByX = [&](auto& points) {
-    if (!numeric_x) return;
-    std::stable_sort(points.begin(), points.end(), [](const auto& a, const auto& b) {
-      double xa = 0.0;
-      double xb = 0.0;
-      parseNumber(a[0], &xa);
-      parseNumber(b[0], &xb);
-      return xa < xb;
-    });
-  };
-  const std::string gp_style = style == "boxes" ? "boxes" : style;
-  for (const std::string& label : labels) {
-    auto& points = groups[label];
-    if (points.empty()) continue;
-    sortByX(points);
-    for (const auto& p : points) {
-      for (std::size_t i = 0; i < p.size(); ++i) data += (i ? " " : "") + (p[i].empty() ? "NaN" : p[i]);
-      data += "\n";
+// The reference rows with the plot's x, y and series keys (a missing match key drops the row).
+PlotSeries referenceSeries(const PlotSpec& spec, const ReportInput& input,
+                           const std::vector<std::string>& match_keys) {
+  PlotSeries out;
+  if (input.reference == nullptr) return out;
+  const ConfigValue* rows = input.reference->find("rows");
+  if (rows == nullptr) return out;
+  for (const ConfigValue& r : rows->items()) {
+    const ConfigValue* yv = r.find(spec.y);
+    const ConfigValue* xv = r.find(spec.x);
+    if (yv == nullptr || xv == nullptr) continue;
+    std::string label;
+    bool complete = true;
+    for (const std::string& c : spec.series) {
+      const ConfigValue* sv = r.find(c);
+      if (sv == nullptr) {
+        complete = complete && !isMatchKey(match_keys, c);
+        continue;
+      }
+      label += (label.empty() ? "" : ", ") + c + "=" + sv->text();
     }
-    data += "\n\n";
+    if (!complete) continue;
+    label = "thesis" + (label.empty() ? std::string() : " " + label);
+    if (!out.points.count(label)) out.labels.push_back(label);
+    out.points[label].push_back({xv->text(), yv->text()});
+  }
+  return out;
+}
+
+void sortByX(bool numeric_x, std::vector<std::vector<std::string>>* points) {
+  if (!numeric_x) return;
+  std::stable_sort(points->begin(), points->end(), [](const auto& a, const auto& b) {
+    double xa = 0.0;
+    double xb = 0.0;
+    parseNumber(a[0], &xa);
+    parseNumber(b[0], &xb);
+    return xa < xb;
+  });
+}
+
+// Appends the series' data blocks to `data` and their plot clauses to `plot_cmd`.
+void addResultBlocks(const PlotSpec& spec, PlotSeries* results, bool numeric_x,
+                     const std::string& data_path, int* block, std::string* data,
+                     std::string* plot_cmd) {
+  const std::string gp_style = spec.style == "boxes" ? "boxes" : spec.style;
+  for (const std::string& label : results->labels) {
+    auto& points = results->points[label];
+    if (points.empty()) continue;
+    sortByX(numeric_x, &points);
+    for (const auto& p : points) {
+      for (std::size_t i = 0; i < p.size(); ++i) *data += (i ? " " : "") + (p[i].empty() ? "NaN" : p[i]);
+      *data += "\n";
+    }
+    *data += "\n\n";
     std::string using_cols = numeric_x ? "1:2" : "0:2:xtic(1)";
     std::string with = gp_style;
-    if (errorbars && numeric_x && style != "boxes") {
+    if (spec.errorbars && numeric_x && spec.style != "boxes") {
       using_cols = "1:2:3:4";
-      with = style == "points" ? "yerrorbars" : "yerrorlines";
+      with = spec.style == "points" ? "yerrorbars" : "yerrorlines";
     }
-    plot_cmd += std::string(plot_cmd.empty() ? "plot " : ", ") + quoteGnuplot(data_path) +
-                " index " + std::to_string(block++) + " using " + using_cols + " with " + with +
-                " title " + quoteGnuplot(label);
+    *plot_cmd += std::string(plot_cmd->empty() ? "plot " : ", ") + quoteGnuplot(data_path) +
+                 " index " + std::to_string((*block)++) + " using " + using_cols + " with " +
+                 with + " title " + quoteGnuplot(label);
   }
-  for (const std::string& label : ref_labels) {
-    auto points = ref_points[label];
-    std::vector<std::vector<std::string>> rows;
-    for (auto& [px, py] : points) rows.push_back({px, py});
-    sortByX(rows);
+}
+
+void addReferenceBlocks(PlotSeries* reference, bool numeric_x, const std::string& data_path,
+                        int* block, std::string* data, std::string* plot_cmd) {
+  for (const std::string& label : reference->labels) {
+    std::vector<std::vector<std::string>> rows = reference->points[label];
+    sortByX(numeric_x, &rows);
     double v = 0.0;
     bool ok = numeric_x;
     for (const auto& r : rows) ok = ok && parseNumber(r[0], &v) && parseNumber(r[1], &v);
     if (!ok) continue;
-    for (const auto& r : rows) data += r[0] + " " + r[1] + "\n";
-    data += "\n\n";
-    plot_cmd += std::string(plot_cmd.empty() ? "plot " : ", ") + quoteGnuplot(data_path) +
-                " index " + std::to_string(block++) + " using 1:2 with linespoints dt 2 title " +
-                quoteGnuplot(label);
+    for (const auto& r : rows) *data += r[0] + " " + r[1] + "\n";
+    *data += "\n\n";
+    *plot_cmd += std::string(plot_cmd->empty() ? "plot " : ", ") + quoteGnuplot(data_path) +
+                 " index " + std::to_string((*block)++) +
+                 " using 1:2 with linespoints dt 2 title " + quoteGnuplot(label);
   }
-  if (plot_cmd.empty()) return "plots: " + file + ": no finite values of " + y + " to draw";
-  writeFileAtomically(data_path, data);
+}
 
-  const std::string png_tmp = out_dir + "/" + file + ".tmp.png";
+// Writes the gnuplot script and renders the PNG; returns gnuplot's error, if any.
+std::string renderPlot(const ConfigValue& plot, const PlotSpec& spec, const ReportInput& input,
+                       const std::string& out_dir, const std::string& stem,
+                       const std::string& plot_cmd) {
+  const std::string png_tmp = out_dir + "/" + spec.file + ".tmp.png";
   std::ostringstream gp;
   gp << "set terminal pngcairo size 960,640 noenhanced font 'Sans,11'\n";
   gp << "set output " << quoteGnuplot(png_tmp) << "\n";
-  gp << "set title " << quoteGnuplot(scalarOr(plot, "title", input.title + ": " + y)) << "\n";
-  gp << "set xlabel " << quoteGnuplot(scalarOr(plot, "xlabel", x)) << "\n";
-  gp << "set ylabel " << quoteGnuplot(scalarOr(plot, "ylabel", y)) << "\n";
+  gp << "set title " << quoteGnuplot(scalarOr(plot, "title", input.title + ": " + spec.y)) << "\n";
+  gp << "set xlabel " << quoteGnuplot(scalarOr(plot, "xlabel", spec.x)) << "\n";
+  gp << "set ylabel " << quoteGnuplot(scalarOr(plot, "ylabel", spec.y)) << "\n";
   gp << "set grid\nset key outside right top\n";
-  if (style == "boxes") gp << "set style fill solid 0.5\nset boxwidth 0.9 relative\n";
+  if (spec.style == "boxes") gp << "set style fill solid 0.5\nset boxwidth 0.9 relative\n";
   if (scalarOr(plot, "logx", "false") == "true") gp << "set logscale x\n";
   if (scalarOr(plot, "logy", "false") == "true") gp << "set logscale y\n";
   gp << plot_cmd << "\n";
@@ -252,8 +281,29 @@ std::string drawPlot(const ConfigValue& plot, const ReportInput& input, const st
     std::filesystem::remove(png_tmp);
     return error;
   }
-  std::filesystem::rename(png_tmp, out_dir + "/" + file);
+  std::filesystem::rename(png_tmp, out_dir + "/" + spec.file);
   return "";
+}
+
+std::string drawPlot(const ConfigValue& plot, const ReportInput& input, const std::string& out_dir,
+                     const std::vector<std::string>& match_keys) {
+  const PlotSpec spec = readPlotSpec(plot, input);
+  if (!spec.error.empty()) return spec.error;
+  bool numeric_x = true;
+  PlotSeries results = resultSeries(spec, input, &numeric_x);
+  PlotSeries reference;
+  if (scalarOr(plot, "reference", "true") == "true") {
+    reference = referenceSeries(spec, input, match_keys);
+  }
+  const std::string stem = std::filesystem::path(spec.file).stem().string();
+  const std::string data_path = out_dir + "/" + stem + ".dat";
+  std::string data, plot_cmd;
+  int block = 0;
+  addResultBlocks(spec, &results, numeric_x, data_path, &block, &data, &plot_cmd);
+  addReferenceBlocks(&reference, numeric_x, data_path, &block, &data, &plot_cmd);
+  if (plot_cmd.empty()) return "plots: " + spec.file + ": no finite values of " + spec.y + " to draw";
+  writeFileAtomically(data_path, data);
+  return renderPlot(plot, spec, input, out_dir, stem, plot_cmd);
 }
 
 }  // namespace
