@@ -1,6 +1,6 @@
-# Tracker reliability through the vision pipeline (issue 6: "with 4 cameras and <= 25% outliers
-# the tracked stream must have no position > 10 cm off the true ball in 100k frames, with its
-# dropped-frame rate reported"). One trial = one MuJoCo gun launch with spin from a `ttlab record`
+# Tracker reliability through the vision pipeline: with 4 cameras and <= 25% outliers the
+# tracked stream must have no position > 10 cm off the true ball in 100k frames, with its
+# dropped-frame rate reported. One trial = one MuJoCo gun launch with spin from a `ttlab record`
 # dataset, cut where the ball reaches the floor; each 180 Hz frame is projected into the world's
 # 4-camera ceiling rig, 1.3 px noise, each report replaced by a uniformly random pixel with
 # probability detection_outlier_prob and lost with probability detection_miss_prob, robust consensus with the
@@ -27,5 +27,5 @@ params:
             bootstrap_frames: 10, bootstrap_max_dropped: 2, bootstrap_max_rms_m: 0.02,
             lost_after: 20}
 reference:
-  source: "Issue 6 (tracker claim); vision's table_3_1 measures the single-frame gross errors"
+  source: "Tracker claim; vision's table_3_1 measures the single-frame gross errors"
   notes: "tracked_gross must be 0 in >= 100k frames per cell; the raw stream has gross errors"

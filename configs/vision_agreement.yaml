@@ -1,6 +1,6 @@
-# Rendered vs geometric vision on the same recorded flights (issue 6: fig 4.3's spin dataset is
-# "geometric vision whose noise, gaps and outliers match statistics measured on rendered vision; a
-# rendered subset shows the two agree"). One trial = one 180 Hz frame of a MuJoCo gun flight with
+# Rendered vs geometric vision on the same recorded flights: fig 4.3's spin data set is geometric
+# vision whose noise, gaps and outliers are meant to match rendered vision's statistics; a
+# rendered subset shows whether the two agree. One trial = one 180 Hz frame of a MuJoCo gun flight with
 # spin: trial t is frame t mod 270 of flight t div 270 (frames past the floor are empty trials), so
 # trials = 40 flights x 270 = 10800. Cell `rendered`: the scene as recorded (arms parked, gun at the
 # launch), the 4 ceiling cameras rendered, the 5x5 unit + Algorithm 6 (trained in prepare() on 40
@@ -9,7 +9,7 @@
 # outliers, 5% misses). Columns: see experiments/runners/vision_agreement.cc.
 # First: ttlab record configs/record_spin.yaml --out data/spin   (or --set params.recorded=DIR)
 experiment: vision_agreement
-description: "Rendered vs geometric vision on recorded spin flights (issue 6, fig 4.3)"
+description: "Rendered vs geometric vision on recorded spin flights"
 seed: 71
 trials: 10800
 sweep:
@@ -29,5 +29,5 @@ params:
   train_seed: 1
   detector: {high_probability: 0.5, low_probability: 0.2}
 reference:
-  source: "Issue 6 (fig 4.3 spin dataset): the geometric vision should match rendered statistics"
+  source: "Fig 4.3 spin dataset: the geometric vision should match rendered statistics"
   notes: "fit_* columns: the geometric parameters that would reproduce each row"

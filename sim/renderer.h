@@ -4,7 +4,7 @@
 // Each Renderer owns one OSMesa context, one mjrContext and one mjvScene; it makes its context
 // current at every call, so it may be used from any thread, but by one thread at a time. All
 // OSMesa contexts of a process share one llvmpipe rasterizer behind a lock, so more threads do not
-// give more images per second (issue 3's measurement: two processes gave 1.5x; not re-measured).
+// give more images per second (two processes gave 1.5x when measured).
 // llvmpipe's own rasterizer threads (LP_NUM_THREADS, default: one per core) do help.
 //
 // Images: 8-bit RGB, row-major, row 0 is the TOP row (OpenGL returns rows bottom-up; they are
@@ -35,7 +35,7 @@ namespace ttlab::sim {
 struct RenderOptions {
   int width_px = 640;
   int height_px = 480;
-  // Shadow maps from shadow-casting lights: ~8x slower with two spot lights (issue 3).
+  // Shadow maps from shadow-casting lights: ~8x slower with two spot lights.
   bool shadows = false;
   bool reflections = false;  // reflective materials (a mirror pass per reflective plane)
   // Multisampling of the offscreen buffer (0: off); 4 was 5-8x slower here (render_bench).

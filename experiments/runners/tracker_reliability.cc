@@ -1,5 +1,5 @@
-// Tracker reliability through the vision pipeline (issue: "with 4 cameras and <= 25% outliers the
-// tracked stream must have no position > 10 cm off the true ball in 100k frames").
+// Tracker reliability through the vision pipeline: with 4 cameras and <= 25% outliers the
+// tracked stream must have no position > 10 cm off the true ball in 100k frames.
 //
 //   tracker_reliability  one trial = one ball flight. Every 180 Hz frame of the flight's true
 //            positions is seen by a camera rig (vision/detection_sim.h: pinhole projection, 1.3 px
@@ -255,7 +255,7 @@ std::unique_ptr<Experiment> makeTrackerReliability(const Params& p) {
 
 TTLAB_REGISTER_EXPERIMENT("tracker_reliability",
                           "Gross errors of the raw consensus stream and the tracked stream through "
-                          "the vision pipeline (issue 6, tracker claim)",
+                          "the vision pipeline",
                           makeTrackerReliability);
 
 }  // namespace

@@ -1,7 +1,7 @@
 // Does the geometric vision of the forecasting experiments (experiments/lab/forecast_vision.h) behave
-// like the rendered vision pipeline on the same flights? (issue 6: fig 4.3's spin dataset is
-// "geometric vision whose noise, gaps and outliers match statistics measured on rendered vision;
-// a rendered subset shows the two agree").
+// like the rendered vision pipeline on the same flights? The forecasting experiments' spin data
+// set is geometric vision whose noise, gaps and outliers are meant to match rendered vision's
+// statistics; a rendered subset shows whether the two agree.
 //
 //   vision_agreement  cell = one `pipeline`; trial = one 180 Hz frame of a recorded MuJoCo gun
 //            flight with spin (`recorded`: a `ttlab record` folder, e.g. configs/record_spin.yaml;
@@ -421,7 +421,7 @@ std::unique_ptr<Experiment> makeVisionAgreement(const Params& p) {
 
 TTLAB_REGISTER_EXPERIMENT("vision_agreement",
                           "Rendered vs geometric vision on recorded spin flights: per-camera "
-                          "detection, pixel noise, outliers, 3D positions (issue 6, fig 4.3)",
+                          "detection, pixel noise, outliers, 3D positions",
                           makeVisionAgreement);
 
 }  // namespace
