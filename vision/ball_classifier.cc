@@ -249,6 +249,18 @@ struct PatchSet {
   std::vector<std::array<std::uint8_t, BallClassifier::kWeights>> patches;
   std::vector<double> y, weight;
   int positives = 0, negatives = 0;
+
+  double totalWeight() const {
+    double total = 0.0;
+    for (double w : weight) total += w;
+    return total;
+  }
+  // log(positive weight / negative weight): the bias before any pixel is seen.
+  double priorLogOdds() const {
+    double pos_weight = 0.0;
+    for (std::size_t i = 0; i < weight.size(); ++i) pos_weight += weight[i] * y[i];
+    return std::log(pos_weight / (totalWeight() - pos_weight));
+  }
 };
 
 PatchSet collectPatches(const std::vector<LabelledImage>& images, const TrainingOptions& options,
@@ -328,12 +340,9 @@ Eigen::VectorXd fitLogistic(const PatchSet& set, const TrainingOptions& options,
   const std::vector<double>& y = set.y;
   const std::vector<double>& weight = set.weight;
   const int n = static_cast<int>(patches.size());
-  double total_weight = 0.0;
-  for (double w : weight) total_weight += w;
+  const double total_weight = set.totalWeight();
   Eigen::VectorXd theta = Eigen::VectorXd::Zero(D);  // 75 weights, then the bias
-  double pos_weight = 0.0;
-  for (int i = 0; i < n; ++i) pos_weight += weight[i] * y[i];
-  theta(D - 1) = std::log(pos_weight / (total_weight - pos_weight));  // the prior log-odds
+  theta(D - 1) = set.priorLogOdds();
 
   constexpr int kChunk = 4096;
   Eigen::MatrixXd X(kChunk, D);
