@@ -68,11 +68,11 @@ struct PolicyForecasterSetup {
   nn::NnTrainOptions training;
   std::string tvae_model;
   int tvae_samples = 30;
-
-  // Reads `forecaster` and the `ball_model` section of the runner's params. Every ball_model key
-  // is read whatever the forecaster, so the strict check accepts one section for all cells.
-  static PolicyForecasterSetup read(const Params& p);
 };
+
+// Reads `forecaster` and the `ball_model` section of the runner's params. Every ball_model key
+// is read whatever the forecaster, so the strict check accepts one section for all cells.
+PolicyForecasterSetup readPolicyForecasterSetup(const Params& p);
 
 // The planning time of one re-planning cycle with forecaster `kind` (policies/promp_policy.h's
 // planning_time_s): the CPU-time median of BM_ReplanCycle/<kind> (experiments/bench/policy_bench.cc,
