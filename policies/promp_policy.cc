@@ -36,6 +36,22 @@ double logPrior(double z, const HittingOptions& o) {
   return -0.5 * (kLog2Pi + u * u) - std::log(o.prior_sd_z);
 }
 
+// Whether the quintic from `from` to `to` over duration_s keeps to the move limits of `config`
+// (sampled at 50 points, enough for a polynomial of degree 5).
+bool moveWithinLimits(const JointSample& from, const JointSample& to, double duration_s,
+                      const ProMPPolicyConfig& config) {
+  const QuinticSegment move(from, to, duration_s);
+  const RobotJoints speed_limit =
+      from.qd_radps.cwiseAbs().cwiseMax(RobotJoints::Constant(config.move_max_speed_radps));
+  constexpr int kSamples = 50;
+  for (int k = 0; k <= kSamples; ++k) {
+    const JointSample x = move.at(duration_s * k / kSamples);
+    if ((x.qd_radps.cwiseAbs().array() > speed_limit.array() + 1e-9).any()) return false;
+    if ((x.qdd_radps2.cwiseAbs().array() > config.move_max_accel_radps2).any()) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 StrikingModel::StrikingModel(ProMP promp, std::shared_ptr<const ForwardKinematics> racket_fk,
@@ -78,6 +94,9 @@ ProMPPolicy::ProMPPolicy(std::shared_ptr<const StrikingModel> model,
               ", expected positive with t0_coarse_step_s >= t0_step_s");
   TTLAB_CHECK(std::isfinite(config_.planning_time_s) && config_.planning_time_s >= 0.0, where,
               "planning_time_s is ", config_.planning_time_s, ", expected >= 0");
+  TTLAB_CHECK(config_.move_max_speed_radps > 0.0 && config_.move_max_accel_radps2 > 0.0, where,
+              "move_max_speed_radps is ", config_.move_max_speed_radps, " and move_max_accel_radps2 ",
+              config_.move_max_accel_radps2, ", expected > 0");
   TTLAB_CHECK(config_.min_observations >= 1, where, "min_observations is ",
               config_.min_observations, ", expected >= 1");
   TTLAB_CHECK(config_.forecast_dt_s > 0.0 && config_.control_dt_s > 0.0, where,
@@ -101,12 +120,14 @@ void ProMPPolicy::reset(RobotInterface& robot) {
   from.qd_radps = s.qd_radps;
   JointSample to;
   to.q_rad = model_->initialState();
-  const QuinticSegment move(from, to, config_.init_move_s);
+  double duration = config_.init_move_s;
+  for (int i = 0; i < 40 && !moveWithinLimits(from, to, duration, config_); ++i) duration *= 1.25;
+  const QuinticSegment move(from, to, duration);
   JointTrajectory trajectory(s.t_s, config_.control_dt_s);
-  const int n = static_cast<int>(std::ceil(config_.init_move_s / config_.control_dt_s)) + 1;
+  const int n = static_cast<int>(std::ceil(duration / config_.control_dt_s)) + 1;
   for (int k = 0; k < n; ++k) trajectory.append(move.at(k * config_.control_dt_s));
   robot.sendTrajectory(trajectory);
-  init_done_s_ = s.t_s + config_.init_move_s;
+  init_done_s_ = s.t_s + duration;
   phase_ = PolicyPhase::kMovingToInit;
 }
 

@@ -73,7 +73,13 @@ struct ProMPPolicyConfig {
   double ball_cov_floor_m2 = 1e-6;  // added to the ball covariance (keeps Algorithm 3 well posed)
   // Execute once the optimal t0 is within this of now (one camera period).
   double start_tolerance_s = 1.0 / 180.0;
-  double init_move_s = 1.0;     // duration of the move to the initial state (line 2)
+  double init_move_s = 1.0;     // shortest duration of the move to the initial state (line 2)
+  // The move to the initial state is lengthened (by factors of 1.25) until no joint is faster
+  // than max(move_max_speed_radps, its speed at the start) nor accelerates beyond
+  // move_max_accel_radps2: the arm may be anywhere, even moving, when a ball is served (half the
+  // judge's slowest speed limit, sim/judge.h; an acceleration the controller's torques allow).
+  double move_max_speed_radps = 2.0;
+  double move_max_accel_radps2 = 30.0;
   double return_s = 0.6;        // duration of the move back to it after a stroke
   double control_dt_s = 0.002;  // sampling of the trajectories sent to the robot (500 Hz)
 };

@@ -209,6 +209,46 @@ TEST(ProMPPolicy, RefusesBelowTheLikelihoodThreshold) {
   EXPECT_FALSE(runEpisode(config, 3).executed);
 }
 
+TEST(ProMPPolicy, TheMoveToTheInitialStateKeepsToItsLimitsFromAMovingArm) {
+  // A ball served while the arm is still moving back from a stroke: 0.8 rad from the initial
+  // state, at 3 rad/s. A 50 ms move from there (the configs' init_move_s) would need hundreds of
+  // rad/s^2; the policy lengthens it until it keeps to its limits.
+  const std::shared_ptr<const StrikingModel> model = trainedModel();
+  ProMPPolicyConfig config = baseConfig();
+  config.init_move_s = 0.05;
+  RobotJoints q = model->initialState();
+  q(1) -= 0.8;
+  class MovingRobot final : public RobotInterface {
+   public:
+    explicit MovingRobot(const RobotJoints& q) : q_(q) {}
+    double time() const override { return 0.0; }
+    RobotState state() const override {
+      RobotState s{0.0, q_, RobotJoints::Zero()};
+      s.qd_radps(1) = -3.0;  // still moving away
+      return s;
+    }
+    void sendTrajectory(const JointTrajectory& trajectory) override { sent = trajectory; }
+    JointTrajectory sent;
+
+   private:
+    RobotJoints q_;
+  } robot(q);
+  ProMPPolicy policy(model, std::make_shared<const PhysicsForecaster>(), config, 1);
+  policy.reset(robot);
+  const JointTrajectory& move = robot.sent;
+  ASSERT_FALSE(move.empty());
+  EXPECT_GT(move.endTime(), 0.05);
+  for (const JointSample& x : move.samples()) {
+    // Speeds within max(limit, the starting speed); 1e-9 for rounding.
+    EXPECT_LE(x.qd_radps.cwiseAbs().maxCoeff(), 3.0 + 1e-9);
+    EXPECT_LE(x.qd_radps.cwiseAbs()(0), config.move_max_speed_radps + 1e-9);
+    EXPECT_LE(x.qdd_radps2.cwiseAbs().maxCoeff(), config.move_max_accel_radps2 + 1e-9);
+  }
+  // It ends at the initial state, at rest.
+  EXPECT_LT((move.samples().back().q_rad - model->initialState()).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT(move.samples().back().qd_radps.cwiseAbs().maxCoeff(), 1e-9);
+}
+
 TEST(ProMPPolicy, RejectsBadConfiguration) {
   ProMPPolicyConfig config = baseConfig();
   config.durations_s = {};
