@@ -11,15 +11,19 @@
 namespace ttlab::experiments {
 namespace {
 
-// 32 trials per cell, sized from the cells' measured rates (configs/table_2_3.yaml at 500 resp.
-// 100 trials per cell with the default latencies and whole-motion judging; README): hit
-// 0.58 / 0.85 / 1.00 / 1.00 and success 0.18 / 0.67 / 0.56 / 0.87 for no re-planning uniform /
-// gaussian, re-planning uniform / gaussian. The point-estimate checks below then fail by chance
-// with probability about 1% in all: re-planning's hit gain with the Gaussian prior (a run fails
-// if all 32 no-re-planning balls are hit, 0.85^32 = 0.6%), the best cell's success >= 0.70
-// (binomial(32, 0.87) < 22.4: 0.3%), the Gaussian prior's success gain with re-planning (gap
-// 0.31, sd of the difference 0.106: 0.2%); the rest are further from chance. A real regression
-// (a cell losing its ordering or the best cell falling below its targets) fails them.
+// 32 trials per cell, sized from the cells' measured rates (configs/table_2_3.yaml, seed 23, 100
+// trials per cell with the default latencies and whole-motion judging): hit 0.61 / 0.92 / 1.00 /
+// 1.00 and success 0.23 / 0.75 / 0.51 / 0.89 for no re-planning uniform / gaussian, re-planning
+// uniform / gaussian (0 dangerous in 400). At these rates the point-estimate checks below fail by
+// chance with probability under 1% in all: the best cell's hit >= 0.95 (two misses in 32 at the
+// 500-trial miss rate 0.002: 0.2%), re-planning not lowering the Gaussian cell's hit rate (all 32
+// no-re-planning balls hit, 0.92^32 = 7%, and a re-planning miss, 6%: 0.4%), the best cell's
+// success >= 0.70 (binomial(32, 0.89) <= 22: 0.03%), the Gaussian prior's success gain with
+// re-planning (gap 0.38, sd of the difference 0.10: 0.02%); the rest are further from chance.
+// Re-planning's hit gain with the Gaussian prior is too small to be checked strictly at this size
+// (1.00 vs 0.92 needs ~64 trials per cell for a 0.5% false alarm); it is checked pooled over both
+// priors instead. A real regression (a cell losing its ordering, the best cell falling below its
+// targets, any dangerous stroke) fails these.
 TEST(PolicyTable23, CiSizedRunKeepsTheThesisOrderingAndTargets) {
   testing::TempDir dir;
   RunOptions options;
@@ -52,9 +56,10 @@ TEST(PolicyTable23, CiSizedRunKeepsTheThesisOrderingAndTargets) {
   EXPECT_GE(rate("true/gaussian", "success_rate"), 0.70);
   // The thesis's orderings: re-planning raises the hit rate (with either prior), the Gaussian
   // prior the success rate (with or without re-planning), and the best cell beats the worst.
-  for (const char* prior : {"uniform", "gaussian"}) {
-    EXPECT_GT(rate(std::string("true/") + prior, "hit_rate"), rate(std::string("false/") + prior, "hit_rate")) << prior;
-  }
+  EXPECT_GT(rate("true/uniform", "hit_rate"), rate("false/uniform", "hit_rate"));
+  EXPECT_GE(rate("true/gaussian", "hit_rate"), rate("false/gaussian", "hit_rate"));
+  EXPECT_GT(rate("true/uniform", "hit_rate") + rate("true/gaussian", "hit_rate"),
+            rate("false/uniform", "hit_rate") + rate("false/gaussian", "hit_rate"));
   for (const char* replanning : {"false", "true"}) {
     EXPECT_GT(rate(std::string(replanning) + "/gaussian", "success_rate"),
               rate(std::string(replanning) + "/uniform", "success_rate"))
