@@ -15,7 +15,8 @@
 // detections, consensus, tracker) or rendered (OSMesa frames, the trained detector, consensus,
 // tracker). Demonstrations are always segmented on truth_noise observations, so every vision mode
 // trains the same ProMP. `ball_class` (experiments/lab/policy_safety.h) replaces the trials' gun by
-// balls no stroke should chase; demonstrations always use the `gun` section.
+// balls no stroke should chase (while_returning: an ordinary ball, the arm starting halfway along
+// its return from a stroke); demonstrations always use the `gun` section.
 //
 // Metrics per trial (one gun launch): hit_rate, success_rate and dangerous from sim/'s judge,
 // refused (the policy never moved: below the likelihood threshold or no plan), double_hits (the
