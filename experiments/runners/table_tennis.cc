@@ -358,7 +358,10 @@ class TableTennis final : public Experiment {
     bootstrap_trials_ = static_cast<int>(bootstrap.integer("sample_trials", 50, 1, 100000));
     bootstrap_seed_ = static_cast<std::uint64_t>(bootstrap.integer("seed", 0, 0));
     setup_.episode.judge.robot = kRobot;
-    setup_.episode.max_duration_s = p.number("max_duration_s", 3.0, 0.5);
+    // Long enough for a stroke at the latest ball in play plus its return: a net-roll ball can
+    // dribble over the robot's half for 2-3 s, and a stroke takes ~1.5 s to end and settle (3 s
+    // timed out 4 of 12 net-roll trials with the arm still moving).
+    setup_.episode.max_duration_s = p.number("max_duration_s", 5.0, 0.5);
   }
 
   // The arm halfway along the policy's return from a stroke's end (the ProMP's mean at z = 1) to
