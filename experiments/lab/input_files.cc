@@ -176,7 +176,7 @@ PrompModel parsePrompModel(const std::string& text, const std::string& source) {
   PrompModel model;
   try {
     model.doc = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for 1e999
     throw std::runtime_error(source + ": not valid JSON: " + e.what());
   }
   try {
