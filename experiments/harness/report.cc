@@ -233,7 +233,8 @@ std::string drawPlot(const ConfigValue& plot, const ReportInput& input, const st
   if (plot_cmd.empty()) return "plots: " + file + ": no finite values of " + y + " to draw";
   writeFileAtomically(data_path, data);
 
-  const std::string png_tmp = out_dir + "/" + file + ".tmp.png";
+  // gnuplot writes the PNG itself: a unique temporary, renamed over the plot when complete.
+  const std::string png_tmp = uniqueTemporaryPath(out_dir + "/" + file) + ".png";
   std::ostringstream gp;
   gp << "set terminal pngcairo size 960,640 noenhanced font 'Sans,11'\n";
   gp << "set output " << quoteGnuplot(png_tmp) << "\n";
