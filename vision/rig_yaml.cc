@@ -30,7 +30,10 @@ double number(const YAML::Node& node, const std::string& source, const std::stri
   } catch (const YAML::Exception&) {
     fail(source, camera, field, "expected a number, got \"" + node.Scalar() + "\"");
   }
-  if (!std::isfinite(value)) fail(source, camera, field, "expected a finite number");
+  // Beyond 1e12 (pixels or metres) a projection's products overflow double.
+  if (!std::isfinite(value) || std::abs(value) > 1e12) {
+    fail(source, camera, field, "expected a finite number of magnitude <= 1e12");
+  }
   return value;
 }
 
@@ -188,8 +191,8 @@ CameraRig rigFromYaml(const std::string& text, const std::string& source) {
     }
     const double w = number(size[0], source, label, "image_size_px");
     const double h = number(size[1], source, label, "image_size_px");
-    if (w < 1 || h < 1 || w != std::floor(w) || h != std::floor(h)) {
-      fail(source, label, "image_size_px", "expected two integers >= 1");
+    if (w < 1 || h < 1 || w > 1e6 || h > 1e6 || w != std::floor(w) || h != std::floor(h)) {
+      fail(source, label, "image_size_px", "expected two integers in [1, 1000000]");
     }
     const bool has_pose = cam["intrinsics"] || cam["X_WC"];
     const bool has_P = static_cast<bool>(cam["P"]);
@@ -217,7 +220,8 @@ CameraRig rigFromYaml(const std::string& text, const std::string& source) {
           const Eigen::Matrix<double, 3, 4> a = camera.P() / camera.P().norm();
           Eigen::Matrix<double, 3, 4> b = P / P.norm();
           if ((a - b).norm() > (a + b).norm()) b = -b;
-          if ((a - b).cwiseAbs().maxCoeff() > 1e-6) {
+          // Written so that a zero P (NaN after normalising) disagrees too.
+          if (!((a - b).cwiseAbs().maxCoeff() <= 1e-6)) {
             fail(source, label, "P", "disagrees with intrinsics and X_WC");
           }
         }

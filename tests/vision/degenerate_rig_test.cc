@@ -106,5 +106,38 @@ TEST(DegenerateRigTest, ProjectionOnlyCamerasThatCannotBeCamerasAreRefused) {
             std::string::npos);
 }
 
+TEST(DegenerateRigTest, HugeNumbersAndAZeroProjectionBesideAPoseAreRefused) {
+  const std::string pose =
+      "    intrinsics: {fx_px: 400, fy_px: 400, cx_px: 320, cy_px: 240}\n"
+      "    X_WC: {p_WC_m: [0, 0, 3], R_WC: [[1, 0, 0], [0, 1, 0], [0, 0, 1]]}\n";
+  auto error = [&](const std::string& size, const std::string& extra) {
+    try {
+      rigFromYaml("cameras:\n  - name: c\n    image_size_px: " + size + "\n" + pose + extra,
+                  "rig.yaml");
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(error("[640, 480]", ""), "no error");
+  EXPECT_NE(error("[2e6, 480]", "").find("image_size_px: expected two integers in [1, 1000000]"),
+            std::string::npos);
+  EXPECT_NE(error("[640, 480]", "    P: [[0, 0, 0, 0], [0, 0, 0, 0], [0, 0, 0, 0]]\n")
+                .find("P: disagrees with intrinsics and X_WC"),
+            std::string::npos);
+  const std::string huge = "cameras:\n  - name: c\n    image_size_px: [640, 480]\n" +
+                           std::string("    intrinsics: {fx_px: 1e300, fy_px: 400, cx_px: 320, "
+                                       "cy_px: 240}\n") +
+                           pose.substr(pose.find("    X_WC"));
+  try {
+    rigFromYaml(huge, "rig.yaml");
+    ADD_FAILURE() << "expected an error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("intrinsics.fx_px: expected a finite number of magnitude"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace ttlab::vision
