@@ -262,7 +262,8 @@ void addReferenceBlocks(PlotSeries* reference, bool numeric_x, const std::string
 std::string renderPlot(const ConfigValue& plot, const PlotSpec& spec, const ReportInput& input,
                        const std::string& out_dir, const std::string& stem,
                        const std::string& plot_cmd) {
-  const std::string png_tmp = out_dir + "/" + spec.file + ".tmp.png";
+  // gnuplot writes the PNG itself: a unique temporary, renamed over the plot when complete.
+  const std::string png_tmp = uniqueTemporaryPath(out_dir + "/" + spec.file) + ".png";
   std::ostringstream gp;
   gp << "set terminal pngcairo size 960,640 noenhanced font 'Sans,11'\n";
   gp << "set output " << quoteGnuplot(png_tmp) << "\n";
