@@ -16,13 +16,13 @@ rows:
      config: configs/table_2_3.yaml, row: {replanning: true, hit_prior: gaussian},
      column: success_rate}
   - {artefact: "Table 3.1: 3D error, Algorithm 7, 4 cameras, 10% outliers (cm)", result: table_3_1,
-     config: configs/table_3_1.yaml, row: {method: alg7, cameras: 4, outlier_prob: 0.1},
+     config: configs/table_3_1.yaml, row: {consensus: alg7, cameras: 4, detection_outlier_prob: 0.1},
      column: error_cm}
   - {artefact: "Table 3.1: failure rate, Algorithm 7, 4 cameras, 50% outliers", result: table_3_1,
-     config: configs/table_3_1.yaml, row: {method: alg7, cameras: 4, outlier_prob: 0.5},
+     config: configs/table_3_1.yaml, row: {consensus: alg7, cameras: 4, detection_outlier_prob: 0.5},
      column: failure_rate}
   - {artefact: "Table 3.2: consensus time, Algorithm 7, 30 cameras (ms)", result: table_3_2,
-     config: configs/table_3_2.yaml, row: {method: alg7, cameras: 30}, column: run_time_ms}
+     config: configs/table_3_2.yaml, row: {consensus: alg7, cameras: 30}, column: run_time_ms}
   - {artefact: "Section 4.4.4: hit rate with the ball ProMP (trained gun)", result: ball_models,
      config: configs/ball_models.yaml, row: {forecaster: promp, gun.speed_mps: 6.0},
      column: hit_rate}

@@ -3,12 +3,12 @@ description: "Consensus triangulation under outliers (thesis table 3.1)"
 seed: 31
 trials: 20000
 sweep:
-  method: [alg7, robust]
+  consensus: [alg7, robust]
   cameras: [4, 8, 15, 30]
-  outlier_prob: [0.01, 0.05, 0.1, 0.25, 0.5]
+  detection_outlier_prob: [0.01, 0.05, 0.1, 0.25, 0.5]
 params:
   mode: geometric
-  noise_px: 1.3
+  pixel_noise_px: 1.3
   epsilon_px: 4.0
   gross_error_cm: 10.0
   workspace_m:
@@ -26,126 +26,126 @@ params:
 reference:
   source: "Thesis table 3.1 (Algorithm 7, simulation)"
   rows:
-    - method: alg7
+    - consensus: alg7
       cameras: 4
-      outlier_prob: 0.01
+      detection_outlier_prob: 0.01
       error_cm: 0.71
       failure_rate: 0.001
-    - method: alg7
+    - consensus: alg7
       cameras: 4
-      outlier_prob: 0.05
+      detection_outlier_prob: 0.05
       error_cm: 0.85
       failure_rate: 0.005
-    - method: alg7
+    - consensus: alg7
       cameras: 4
-      outlier_prob: 0.1
+      detection_outlier_prob: 0.1
       error_cm: 0.84
       failure_rate: 0.02
-    - method: alg7
+    - consensus: alg7
       cameras: 4
-      outlier_prob: 0.25
+      detection_outlier_prob: 0.25
       error_cm: 0.79
       failure_rate: 0.097
-    - method: alg7
+    - consensus: alg7
       cameras: 4
-      outlier_prob: 0.5
+      detection_outlier_prob: 0.5
       error_cm: 4.67
       failure_rate: 0.377
-    - method: alg7
+    - consensus: alg7
       cameras: 8
-      outlier_prob: 0.01
+      detection_outlier_prob: 0.01
       error_cm: 0.52
       failure_rate: 0.0
-    - method: alg7
+    - consensus: alg7
       cameras: 8
-      outlier_prob: 0.05
+      detection_outlier_prob: 0.05
       error_cm: 0.53
       failure_rate: 0.0
-    - method: alg7
+    - consensus: alg7
       cameras: 8
-      outlier_prob: 0.1
+      detection_outlier_prob: 0.1
       error_cm: 0.59
       failure_rate: 0.0
-    - method: alg7
+    - consensus: alg7
       cameras: 8
-      outlier_prob: 0.25
+      detection_outlier_prob: 0.25
       error_cm: 0.94
       failure_rate: 0.001
-    - method: alg7
+    - consensus: alg7
       cameras: 8
-      outlier_prob: 0.5
+      detection_outlier_prob: 0.5
       error_cm: 6.84
       failure_rate: 0.045
-    - method: alg7
+    - consensus: alg7
       cameras: 15
-      outlier_prob: 0.01
+      detection_outlier_prob: 0.01
       error_cm: 0.35
       failure_rate: 0.0
-    - method: alg7
+    - consensus: alg7
       cameras: 15
-      outlier_prob: 0.05
+      detection_outlier_prob: 0.05
       error_cm: 0.36
       failure_rate: 0.0
-    - method: alg7
+    - consensus: alg7
       cameras: 15
-      outlier_prob: 0.1
+      detection_outlier_prob: 0.1
       error_cm: 0.37
       failure_rate: 0.0
-    - method: alg7
+    - consensus: alg7
       cameras: 15
-      outlier_prob: 0.25
+      detection_outlier_prob: 0.25
       error_cm: 0.41
       failure_rate: 0.0
-    - method: alg7
+    - consensus: alg7
       cameras: 15
-      outlier_prob: 0.5
+      detection_outlier_prob: 0.5
       error_cm: 4.72
       failure_rate: 0.0002
-    - method: alg7
+    - consensus: alg7
       cameras: 30
-      outlier_prob: 0.01
+      detection_outlier_prob: 0.01
       error_cm: 0.24
       failure_rate: 0.0
-    - method: alg7
+    - consensus: alg7
       cameras: 30
-      outlier_prob: 0.05
+      detection_outlier_prob: 0.05
       error_cm: 0.25
       failure_rate: 0.0
-    - method: alg7
+    - consensus: alg7
       cameras: 30
-      outlier_prob: 0.1
+      detection_outlier_prob: 0.1
       error_cm: 0.25
       failure_rate: 0.0
-    - method: alg7
+    - consensus: alg7
       cameras: 30
-      outlier_prob: 0.25
+      detection_outlier_prob: 0.25
       error_cm: 0.28
       failure_rate: 0.0
-    - method: alg7
+    - consensus: alg7
       cameras: 30
-      outlier_prob: 0.5
+      detection_outlier_prob: 0.5
       error_cm: 0.35
       failure_rate: 0.0
 plots:
   - file: error.png
-    x: outlier_prob
+    x: detection_outlier_prob
     y: error_cm
-    series: [method, cameras]
+    series: [consensus, cameras]
     logx: true
     logy: true
     title: "Mean 3D error of reported positions (cm)"
   - file: failure.png
-    x: outlier_prob
+    x: detection_outlier_prob
     y: failure_rate
-    series: [method, cameras]
+    series: [consensus, cameras]
     logx: true
     title: "Failure rate (no position reported)"
   - file: gross.png
-    x: outlier_prob
+    x: detection_outlier_prob
     y: gross_error_rate
-    series: [method, cameras]
+    series: [consensus, cameras]
     logx: true
     title: "Reported positions more than 10 cm off"
 provenance:
-  git_commit: "e0599dcac5298bd79e70f1880dbb743f36d0e769"
+  git_commit: "3d0257953983354188e234e466e3f89ff805ed70"
   config: "configs/table_3_1.yaml"

@@ -6,7 +6,7 @@ sweep:
   cameras: [4, 8]
 params:
   mode: rendered
-  outlier_probs: [0.01, 0.05, 0.1, 0.25, 0.5]
+  detection_outlier_probs: [0.01, 0.05, 0.1, 0.25, 0.5]
   epsilon_px: 4.0
   gross_error_cm: 10.0
   workspace_m:
@@ -26,78 +26,78 @@ params:
     low_probability: 0.2
 reference:
   source: "Thesis table 3.1 (Algorithm 7, simulation)"
-  match: [method, outlier_prob]
+  match: [consensus, detection_outlier_prob]
   rows:
-    - method: alg7
+    - consensus: alg7
       cameras: 4
-      outlier_prob: 0.01
+      detection_outlier_prob: 0.01
       error_cm: 0.71
       failure_rate: 0.001
-    - method: alg7
+    - consensus: alg7
       cameras: 4
-      outlier_prob: 0.05
+      detection_outlier_prob: 0.05
       error_cm: 0.85
       failure_rate: 0.005
-    - method: alg7
+    - consensus: alg7
       cameras: 4
-      outlier_prob: 0.1
+      detection_outlier_prob: 0.1
       error_cm: 0.84
       failure_rate: 0.02
-    - method: alg7
+    - consensus: alg7
       cameras: 4
-      outlier_prob: 0.25
+      detection_outlier_prob: 0.25
       error_cm: 0.79
       failure_rate: 0.097
-    - method: alg7
+    - consensus: alg7
       cameras: 4
-      outlier_prob: 0.5
+      detection_outlier_prob: 0.5
       error_cm: 4.67
       failure_rate: 0.377
-    - method: alg7
+    - consensus: alg7
       cameras: 8
-      outlier_prob: 0.01
+      detection_outlier_prob: 0.01
       error_cm: 0.52
       failure_rate: 0.0
-    - method: alg7
+    - consensus: alg7
       cameras: 8
-      outlier_prob: 0.05
+      detection_outlier_prob: 0.05
       error_cm: 0.53
       failure_rate: 0.0
-    - method: alg7
+    - consensus: alg7
       cameras: 8
-      outlier_prob: 0.1
+      detection_outlier_prob: 0.1
       error_cm: 0.59
       failure_rate: 0.0
-    - method: alg7
+    - consensus: alg7
       cameras: 8
-      outlier_prob: 0.25
+      detection_outlier_prob: 0.25
       error_cm: 0.94
       failure_rate: 0.001
-    - method: alg7
+    - consensus: alg7
       cameras: 8
-      outlier_prob: 0.5
+      detection_outlier_prob: 0.5
       error_cm: 6.84
       failure_rate: 0.045
 plots:
   - file: error.png
-    x: outlier_prob
+    x: detection_outlier_prob
     y: error_cm
-    series: [method, cameras]
+    series: [consensus, cameras]
     logx: true
     logy: true
     title: "Mean 3D error of reported positions (cm), rendered"
   - file: failure.png
-    x: outlier_prob
+    x: detection_outlier_prob
     y: failure_rate
-    series: [method, cameras]
+    series: [consensus, cameras]
     logx: true
     title: "Failure rate (no position reported), rendered"
   - file: gross.png
-    x: outlier_prob
+    x: detection_outlier_prob
     y: gross_error_rate
-    series: [method, cameras]
+    series: [consensus, cameras]
     logx: true
     title: "Reported positions more than 10 cm off, rendered"
 provenance:
-  git_commit: "4adcd3d1ad6617945c5b522ce87badb612d8ddf4"
+  git_commit: "3d0257953983354188e234e466e3f89ff805ed70"
   config: "configs/table_3_1_rendered.yaml"

@@ -3,11 +3,11 @@ description: "Consensus run time vs cameras (thesis table 3.2)"
 seed: 32
 trials: 20
 sweep:
-  method: [alg7, robust]
+  consensus: [alg7, robust]
   cameras: [4, 8, 15, 30, 50]
 params:
-  outlier_prob: 0.1
-  noise_px: 1.3
+  detection_outlier_prob: 0.1
+  pixel_noise_px: 1.3
   epsilon_px: 4.0
   repeats: 200
   workspace_m:
@@ -21,29 +21,29 @@ params:
 reference:
   source: "Thesis table 3.2 (sequential C++ Algorithm 7)"
   rows:
-    - method: alg7
+    - consensus: alg7
       cameras: 4
       run_time_ms: 0.001
-    - method: alg7
+    - consensus: alg7
       cameras: 8
       run_time_ms: 0.012
-    - method: alg7
+    - consensus: alg7
       cameras: 15
       run_time_ms: 0.015
-    - method: alg7
+    - consensus: alg7
       cameras: 30
       run_time_ms: 3.02
-    - method: alg7
+    - consensus: alg7
       cameras: 50
       run_time_ms: 11.46
 plots:
   - file: run_time.png
     x: cameras
     y: run_time_ms
-    series: [method]
+    series: [consensus]
     logx: true
     logy: true
     title: "Consensus run time per frame (ms)"
 provenance:
-  git_commit: "e0599dcac5298bd79e70f1880dbb743f36d0e769"
+  git_commit: "3d0257953983354188e234e466e3f89ff805ed70"
   config: "configs/table_3_2.yaml"

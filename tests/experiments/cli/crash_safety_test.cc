@@ -33,7 +33,7 @@ const std::string kConfigs = std::string(TTLAB_TEST_SOURCE_DIR) + "/configs/";
 // prepare(), whose values the report shows) at 2 cells of 3 trials.
 const std::string kTable31 = "run " + kConfigs +
                              "table_3_1.yaml --set trials=400 --set 'sweep.cameras=[4, 8]' "
-                             "--set 'sweep.outlier_prob=[0.1, 0.5]'";
+                             "--set 'sweep.detection_outlier_prob=[0.1, 0.5]'";
 const std::string kTable23 =
     "run " + kConfigs + "table_2_3.yaml --set trials=3 --set 'sweep.hit_prior=[gaussian]'";
 

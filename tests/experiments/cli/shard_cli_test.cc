@@ -19,7 +19,7 @@ using testing::TempDir;
 const std::string kTable31 = std::string(TTLAB_TEST_SOURCE_DIR) + "/configs/table_3_1.yaml";
 // Table 3.1 cut to 4 cells of 150 trials (a second or so).
 const std::string kSmall =
-    " --set trials=150 --set 'sweep.cameras=[4, 8]' --set 'sweep.outlier_prob=[0.1]' ";
+    " --set trials=150 --set 'sweep.cameras=[4, 8]' --set 'sweep.detection_outlier_prob=[0.1]' ";
 
 TEST(ShardCli, ShardsWriteOnlyTheirFolderAndMergeToTheSingleRunFiles) {
   TempDir dir;
@@ -65,7 +65,7 @@ TEST(ShardCli, ARecordingInShardsMergesToTheRowsOfOneRecording) {
   testing::writeText(dir / "record.yaml",
                      "seed: 3\ntrajectories: 7\nduration_s: 1.0\n"
                      "gun: {speed_mps: {mean: 6.0, uniform: 0.3}}\n"
-                     "vision: {enabled: true, outlier_prob: 0.05}\n");
+                     "vision: {enabled: true, detection_outlier_prob: 0.05}\n");
   ASSERT_EQ(runTtlab("record " + (dir / "record.yaml") + " --out " + (dir / "one")).code, 0);
   for (int i : {3, 1, 0, 2}) {
     const auto r = runTtlab("record " + (dir / "record.yaml") + " --out " + (dir / "four") +
@@ -99,7 +99,7 @@ TEST(SlurmCli, DryRunPrintsTheArrayAndMergeScripts) {
   }
   EXPECT_FALSE(fs::exists(dir / "run")) << "a dry run writes nothing";
   // A config mistake is found before anything is submitted.
-  const auto bad = runTtlab("slurm " + kTable31 + " --set params.noise_px=-1 --out " +
+  const auto bad = runTtlab("slurm " + kTable31 + " --set params.pixel_noise_px=-1 --out " +
                             (dir / "run") + " --shards 4 --dry-run");
   EXPECT_EQ(bad.code, 2) << bad.output;
   // So is a folder holding shards of another split, which the merge job would refuse.
