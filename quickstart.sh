@@ -8,7 +8,7 @@ cd "$(dirname "$0")"
 
 packages=(build-essential cmake git ccache libmujoco-dev libosmesa6-dev libopencv-dev libeigen3-dev
   libyaml-cpp-dev libbenchmark-dev libgtest-dev libgmock-dev libcli11-dev nlohmann-json3-dev
-  libtorch-dev gnuplot-nox libopenblas0-openmp libqhull-dev slurm-wlm munge)
+  libtorch-dev gnuplot-nox libopenblas0-openmp libqhull-dev slurm-wlm munge clang libclang-rt-14-dev)
 
 install_missing() {
   local missing=()
