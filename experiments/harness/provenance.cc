@@ -12,6 +12,7 @@
 #include <string_view>
 
 #include "experiments/harness/atomic_file.h"
+#include "experiments/harness/result_files.h"
 
 namespace ttlab::experiments {
 
@@ -80,11 +81,11 @@ std::string contentHash(const std::string& bytes) {
 }
 
 std::string sourceCommit() {
-  const std::string git = std::string("git -C '") + TTLAB_SOURCE_DIR + "' ";
-  const std::string commit = commandOutput(git + "rev-parse HEAD 2>/dev/null");
-  if (commit.empty()) return "unknown";
-  const std::string changes =
-      commandOutput(git + "status --porcelain --untracked-files=no 2>/dev/null");
+  // The commit summary.json records, marked when the tracked sources differ from it.
+  const std::string commit = gitCommit();
+  if (commit == "unknown") return commit;
+  const std::string changes = commandOutput(std::string("git -C '") + TTLAB_SOURCE_DIR +
+                                            "' status --porcelain --untracked-files=no 2>/dev/null");
   return changes.empty() ? commit : commit + "+dirty";
 }
 
