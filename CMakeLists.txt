@@ -23,6 +23,15 @@ if(TTLAB_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# ThreadSanitizer build of the harness's thread pool (`--jobs`): only the target
+# harness_tsan_tests (label tsan), the harness's own tests with their test runners, which need no
+# lab; a separate build folder, since TSan and ASan cannot be combined.
+option(TTLAB_TSAN "Build harness_tsan_tests with ThreadSanitizer" OFF)
+if(TTLAB_TSAN)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer -O1 -g1)
+  add_link_options(-fsanitize=thread)
+endif()
+
 # The real-time kernels are arithmetic-bound: ProMP joint-space conditioning (a rank-D update of
 # Sigma_w) runs ~2x faster with AVX2/FMA than with x86-64's SSE2 baseline (README, "ProMPs").
 # x86-64-v3 (AVX2, FMA: Intel since 2013, AMD since 2015) rather than -march=native, so that every
@@ -69,6 +78,15 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 # Loading LibTorch costs ~0.9 s per process; binaries that use none of it should not load it.
 add_link_options(-Wl,--as-needed)
+# Libraries that go into the shared modules (below) as well as into the executables are compiled
+# as position-independent code; -fno-semantic-interposition keeps GCC inlining their functions as
+# it does for executables (nothing interposes them: the modules export one function each).
+function(ttlab_position_independent)
+  foreach(target ${ARGN})
+    set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+    target_compile_options(${target} PRIVATE -fno-semantic-interposition)
+  endforeach()
+endfunction()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
@@ -114,15 +132,16 @@ ttlab_library(ttlab_core GLOBS core/*.cc EXCLUDE "/core/forecast/nn/")
 target_link_libraries(ttlab_core PUBLIC Eigen3::Eigen)
 
 # Neural forecasters: core's math with LibTorch, kept apart so core itself links Eigen only. Their
-# model-file format (no LibTorch) is a library of its own, so that it can be fuzzed.
-ttlab_library(ttlab_nn_format GLOBS core/forecast/nn/model_file.cc)
+# model-file format and the TVAE's output names (no LibTorch) are a library of their own, so that
+# the format can be fuzzed and configs read without LibTorch.
+ttlab_library(ttlab_nn_format GLOBS core/forecast/nn/model_file.cc core/forecast/nn/tvae_output.cc)
 target_link_libraries(ttlab_nn_format PUBLIC Eigen3::Eigen)
 if(TTLAB_FUZZ)
   add_library(ttlab_nn STATIC IMPORTED)
   set_target_properties(ttlab_nn PROPERTIES IMPORTED_LOCATION "${TTLAB_FUZZ_NN_LIBRARY}")
   target_link_libraries(ttlab_nn INTERFACE ttlab_nn_format ttlab_core ttlab_torch)
 else()
-  ttlab_library(ttlab_nn GLOBS core/forecast/nn/*.cc EXCLUDE "/model_file\\.cc$")
+  ttlab_library(ttlab_nn GLOBS core/forecast/nn/*.cc EXCLUDE "/model_file\\.cc$" "/tvae_output\\.cc$")
   target_link_libraries(ttlab_nn PUBLIC ttlab_nn_format ttlab_core ttlab_torch)
 endif()
 
@@ -144,9 +163,34 @@ target_link_libraries(ttlab_harness PUBLIC ttlab_core yaml-cpp nlohmann_json::nl
 target_compile_definitions(ttlab_harness PRIVATE TTLAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # The wiring: sim's world and vision behind the policies' interfaces, flight data sets, forecasters.
-ttlab_library(ttlab_lab GLOBS experiments/lab/*.cc)
-target_link_libraries(ttlab_lab PUBLIC ttlab_harness ttlab_core ttlab_nn ttlab_vision ttlab_sim
-                      ttlab_policies ${OpenCV_LIBS})
+# LibTorch (ttlab_nn), OSMesa (sim/renderer) and OpenCV's videoio and imgcodecs are reached only
+# through the modules below (experiments/lab/module_loader.h): the lab links neither, so `ttlab`
+# starts without them and a direct call into them fails to link.
+ttlab_library(ttlab_lab GLOBS experiments/lab/*.cc EXCLUDE "/experiments/lab/modules/")
+target_link_libraries(ttlab_lab PUBLIC ttlab_harness ttlab_core ttlab_nn_format ttlab_vision
+                      ttlab_sim ttlab_policies ${CMAKE_DL_LIBS})
+target_compile_definitions(ttlab_lab PRIVATE TTLAB_MODULE_DIR="${CMAKE_BINARY_DIR}/bin")
+
+# Shared modules, loaded on first use (experiments/lab/module_loader.h): build/bin/libNAME.so from
+# one source each in experiments/lab/modules/, exporting only their entry point.
+function(ttlab_module name source)
+  add_library(${name} MODULE ${CMAKE_SOURCE_DIR}/${source})
+  set_target_properties(${name} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR})
+  target_link_options(${name} PRIVATE -Wl,--exclude-libs,ALL -Wl,--no-undefined)
+endfunction()
+ttlab_module(ttlab_media_module experiments/lab/modules/media_module.cc)
+target_link_libraries(ttlab_media_module PRIVATE ttlab_sim opencv_core opencv_imgcodecs opencv_videoio)
+target_include_directories(ttlab_media_module SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+set(ttlab_modules ttlab_media_module)
+ttlab_position_independent(ttlab_core ttlab_sim)
+if(NOT TTLAB_FUZZ)
+  # (A fuzz build takes ttlab_nn from a gcc build, TTLAB_FUZZ_NN_LIBRARY, and has no such module.)
+  ttlab_module(ttlab_nn_module experiments/lab/modules/nn_module.cc)
+  target_link_libraries(ttlab_nn_module PRIVATE ttlab_nn)
+  list(APPEND ttlab_modules ttlab_nn_module)
+  ttlab_position_independent(ttlab_nn ttlab_nn_format)
+endif()
 
 # Experiment runners register themselves from their own translation units, so whatever links them
 # links the archive whole.
@@ -165,11 +209,12 @@ add_executable(ttlab ${cli_srcs})
 target_include_directories(ttlab PRIVATE ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(ttlab PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,ttlab_runners>" ttlab_lab
                       ttlab_harness CLI11::CLI11)
+add_dependencies(ttlab ${ttlab_modules})
 
 # One benchmark binary per area: experiments/bench/<area>_bench.cc -> build/bin/<area>_bench, each
 # linking only what it includes.
 set(ttlab_bench_links_forecast_bench ttlab_nn)
-set(ttlab_bench_links_policy_bench ttlab_lab)
+set(ttlab_bench_links_policy_bench ttlab_lab ttlab_nn)
 set(ttlab_bench_links_promp_bench ttlab_lab)
 set(ttlab_bench_links_render_bench ttlab_sim)
 set(ttlab_bench_links_sim_bench ttlab_sim)
@@ -213,10 +258,14 @@ ttlab_tests(vision_tests vision GLOBS tests/vision/*_test.cc LINKS ttlab_vision)
 ttlab_tests(sim_tests sim GLOBS tests/sim/*_test.cc LINKS ttlab_sim)
 ttlab_tests(policies_tests policies GLOBS tests/policies/*_test.cc LINKS ttlab_policies)
 add_dependencies(unit_tests core_tests nn_tests vision_tests sim_tests policies_tests)
+if(TTLAB_TSAN)
+  ttlab_tests(harness_tsan_tests tsan GLOBS tests/experiments/harness/harness_test.cc
+              tests/experiments/harness/shard_test.cc LINKS ttlab_harness)
+endif()
 ttlab_tests(experiments_tests experiments GLOBS tests/experiments/*_test.cc
             EXCLUDE "/tests/experiments/slurm/"
             LINKS "$<LINK_LIBRARY:WHOLE_ARCHIVE,ttlab_runners>" ttlab_lab ttlab_harness)
-add_dependencies(experiments_tests ttlab)
+add_dependencies(experiments_tests ttlab ${ttlab_modules})
 # `ttlab slurm` on a one-node Slurm cluster that the tests start (label slurm; skipped without root).
 ttlab_tests(slurm_tests slurm GLOBS tests/experiments/slurm/*_test.cc LINKS ttlab_harness)
 add_dependencies(slurm_tests ttlab)
@@ -226,7 +275,7 @@ add_dependencies(slurm_tests ttlab)
 function(ttlab_fuzz_entries name)
   add_library(${name} STATIC ${CMAKE_SOURCE_DIR}/tests/fuzz/fuzz_entries.cc)
   target_link_libraries(${name} PUBLIC "$<LINK_LIBRARY:WHOLE_ARCHIVE,ttlab_runners>" ttlab_lab
-                        ttlab_harness)
+                        ttlab_harness ttlab_nn)
   target_compile_definitions(${name} PRIVATE TTLAB_FUZZ_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 endfunction()
 if(TTLAB_FUZZ)

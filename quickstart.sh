@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # ttlab quick start. Installs what is missing (Debian 12 packages), builds, then
 #   ./quickstart.sh run    runs the main job on the embedded default config (results in results/quickstart)
-#   ./quickstart.sh test   runs every test with ctest (under CI=true also an ASan+UBSan build and
-#                          each libFuzzer target for TTLAB_FUZZ_SECONDS, default 20, on its corpus)
+#   ./quickstart.sh test   runs every test with ctest (under CI=true also an ASan+UBSan build of the
+#                          unit tests and a chosen set of experiment tests, a TSan build of the
+#                          harness's --jobs tests, and each libFuzzer target for TTLAB_FUZZ_SECONDS,
+#                          default 20, on its corpus)
 set -euo pipefail
 cd "$(dirname "$0")"
 
@@ -58,6 +60,28 @@ fuzz() {
   done
 }
 
+# The experiment tests the sanitizer build runs besides the unit tests: the configs and the
+# harness, the CLI through the binary (every command's small case, interrupts, kill and resume)
+# and a small run of the simulated and rendered experiments. The others repeat these paths at
+# larger sizes, which under ASan would cost more than CI has.
+asan_experiment_tests='^(ConfigTest|ConfigTreeTest|ParamsTest|HarnessTest|ShardTest|AtomicFileTest|CsvTest|CliTest|ShardCli|RecordCli|RenderCliTest|ForecastCliTest|PrompCliTest|VisionTriangulateCliTest|Interrupt|GunLanding)\.'
+
+# AddressSanitizer + UndefinedBehaviorSanitizer over the unit tests and the experiment tests above
+# (with the ttlab binary and its modules), then ThreadSanitizer over the harness's thread pool
+# (--jobs) in a build of its own.
+sanitizers() {
+  configure build-asan -DCMAKE_BUILD_TYPE=Debug -DTTLAB_SANITIZE=ON
+  cmake --build build-asan -j "$jobs" --target unit_tests experiments_tests
+  (cd build-asan && ASAN_OPTIONS=detect_leaks=0 ctest --output-on-failure -j "$jobs" \
+    --timeout 1500 -L '^(core|nn|vision|sim|policies)$')
+  (cd build-asan && ASAN_OPTIONS=detect_leaks=0 ctest --output-on-failure -j "$jobs" \
+    --timeout 1500 -L '^experiments$' -R "$asan_experiment_tests")
+  configure build-tsan -DCMAKE_BUILD_TYPE=Debug -DTTLAB_TSAN=ON
+  cmake --build build-tsan -j "$jobs" --target harness_tsan_tests
+  (cd build-tsan && TSAN_OPTIONS=halt_on_error=1 ctest --output-on-failure -j "$jobs" \
+    --timeout 1500 -L '^tsan$')
+}
+
 cmd=${1:-}
 case "$cmd" in
   run)
@@ -71,11 +95,7 @@ case "$cmd" in
     build build
     (cd build && ctest --output-on-failure -j "$jobs" --timeout 1500)
     if [ "${CI:-}" = "true" ] || [ "${TTLAB_SANITIZE:-}" = "1" ]; then
-      # AddressSanitizer + UndefinedBehaviorSanitizer over the unit tests (not the experiment runs).
-      configure build-asan -DCMAKE_BUILD_TYPE=Debug -DTTLAB_SANITIZE=ON
-      cmake --build build-asan -j "$jobs" --target unit_tests
-      (cd build-asan && ASAN_OPTIONS=detect_leaks=0 ctest --output-on-failure -j "$jobs" \
-        --timeout 1500 -L '^(core|nn|vision|sim|policies)$')
+      sanitizers
       fuzz
     fi
     ;;

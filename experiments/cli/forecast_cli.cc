@@ -21,9 +21,12 @@
 #include <string>
 #include <unistd.h>
 
+#include "experiments/cli/interrupt.h"
 #include "experiments/harness/atomic_file.h"
+#include "experiments/harness/cancel.h"
 #include "experiments/harness/config_tree.h"
 #include "experiments/lab/forecast_data.h"
+#include "experiments/lab/nn_models.h"
 #include "experiments/harness/params.h"
 #include "experiments/cli/subcommand.h"
 
@@ -50,7 +53,7 @@ int trainForecaster(const TrainArgs& args) {
   const FlightDataSet data = readFlightCsv(args.data);
   std::fprintf(stderr, "train forecaster: %s on %zu flights from %s, %d thread(s), BLAS %s\n",
                model.c_str(), data.observed.size(), args.data.c_str(), options.threads,
-               nn::blasLibraryPath().c_str());
+               nnModels().blasLibraryPath().c_str());
   const bool terminal = isatty(fileno(stderr));
   options.on_batch = [&](int epoch, int batch, int batches) {
     if (!terminal) return;
@@ -67,12 +70,11 @@ int trainForecaster(const TrainArgs& args) {
   };
   nn::TrainReport report;
   if (model == "tvae") {
-    const auto m = nn::TvaeForecaster::train(data.observed, tvae, options, &report);
-    writeFileAtomically(args.out, m.toBytes());
+    const auto m = nnModels().trainTvae(data.observed, tvae, options, &report);
+    writeFileAtomically(args.out, nnModels().toBytes(*m));
   } else {
-    nn::LstmConfig c = lstm;
-    const auto m = nn::LstmForecaster::train(data.observed, c, options, &report);
-    writeFileAtomically(args.out, m.toBytes());
+    const auto m = nnModels().trainLstm(data.observed, lstm, options, &report);
+    writeFileAtomically(args.out, nnModels().toBytes(*m));
   }
   std::fprintf(stderr,
                "train forecaster: best validation loss %.4f at epoch %d of %zu%s, %.1f s; "
@@ -110,7 +112,15 @@ TTLAB_REGISTER_SUBCOMMAND(
       app.add_option("config", args->config, "Training config (YAML)")->required();
       app.add_option("--data", args->data, "Flight data set (CSV)")->required();
       app.add_option("--out", args->out, "Model file to write")->required();
-      return [args] { return trainForecaster(*args); };
+      return [args] {
+        installInterruptHandlers();
+        try {
+          return trainForecaster(*args);
+        } catch (const nn::TrainingStopped& e) {
+          throw Interrupted(std::string(e.what()) + "; " + args->out +
+                            " not written; rerun the command to train");
+        }
+      };
     });
 
 TTLAB_REGISTER_SUBCOMMAND(

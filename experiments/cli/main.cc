@@ -8,7 +8,9 @@
 #include <sstream>
 
 #include "experiments/harness/config_tree.h"
+#include "experiments/cli/interrupt.h"
 #include "experiments/cli/subcommand.h"
+#include "experiments/harness/cancel.h"
 
 namespace {
 
@@ -19,9 +21,9 @@ std::vector<std::string> splitPath(const std::string& path) {
   return parts;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+// Builds the command tree, parses and runs the chosen command; its exceptions propagate, except
+// those of an interrupted command.
+int dispatch(int argc, char** argv) {
   using namespace ttlab::experiments;
   CLI::App app{"ttlab: a robot table tennis lab for the probabilistic trajectory models of "
                "Gomez-Gonzalez (2020). Run `ttlab <command> --help` for each command."};
@@ -56,13 +58,26 @@ int main(int argc, char** argv) {
     if (!sub->parsed()) continue;
     try {
       return action();
-    } catch (const ConfigError& e) {
-      std::fprintf(stderr, "ttlab: error: %s\n", e.what());
-      return 2;
     } catch (const std::exception& e) {
-      std::fprintf(stderr, "ttlab: error: %s\n", e.what());
-      return 1;
+      if (!stopRequested()) throw;
+      // Whatever a polling loop threw, the stop request is why it ended.
+      std::fprintf(stderr, "ttlab: interrupted: %s\n", e.what());
+      return interruptedExitCode();
     }
   }
   return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return dispatch(argc, argv);
+  } catch (const ttlab::experiments::ConfigError& e) {
+    std::fprintf(stderr, "ttlab: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "ttlab: error: %s\n", e.what());
+    return 1;
+  }
 }

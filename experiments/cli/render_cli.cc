@@ -26,16 +26,16 @@
 #include <optional>
 #include <random>
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-#include <opencv2/videoio.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "experiments/cli/interrupt.h"
 #include "experiments/harness/atomic_file.h"
+#include "experiments/harness/cancel.h"
 #include "experiments/harness/config_tree.h"
 #include "experiments/harness/csv.h"
 #include "experiments/harness/params.h"
@@ -43,6 +43,7 @@
 #include "sim/camera_rig.h"
 #include "core/random.h"
 #include "sim/episode.h"
+#include "experiments/lab/media.h"
 #include "sim/renderer.h"
 #include "sim/world.h"
 #include "vision/camera.h"
@@ -204,7 +205,8 @@ int renderEpisode(const std::string& config_path, const std::string& out_dir) {
   const mjModel* model = world.model();
 
   fs::create_directories(fs::path(out_dir) / "png");
-  sim::Renderer renderer(model, job.render);
+  const std::unique_ptr<FrameRenderer> renderer_owner = media().makeRenderer(model, job.render);
+  FrameRenderer& renderer = *renderer_owner;
   std::vector<sim::CameraModel> cameras = sim::camerasFromModel(
       *model, *world.data(), job.render.width_px, job.render.height_px);
   std::vector<sim::CameraModel> rendered;
@@ -212,12 +214,14 @@ int renderEpisode(const std::string& config_path, const std::string& out_dir) {
   writeRigFiles(rendered, out_dir);
 
   Mosaic mosaic(renderer.numCameras(), job.render.width_px, job.render.height_px);
-  cv::VideoWriter video;
+  std::unique_ptr<VideoFile> video;
   const std::string video_path = (fs::path(out_dir) / "episode.mp4").string();
   if (job.video) {
-    video.open(video_path, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), job.video_fps,
-               mosaic.size());
-    if (!video.isOpened()) throw std::runtime_error("ttlab render: cannot write " + video_path);
+    try {
+      video = media().openVideo(video_path, job.video_fps, mosaic.size());
+    } catch (const std::runtime_error& e) {
+      throw std::runtime_error(std::string("ttlab render: ") + e.what());
+    }
   }
 
   // The episode's camera clock picks the steps that show a frame (sim/camera_clock.h): frame k
@@ -227,6 +231,12 @@ int renderEpisode(const std::string& config_path, const std::string& out_dir) {
   std::vector<sim::CameraImage> frames;
   int num_frames = 0;
   episode.setFrameCallback([&](const sim::CameraFrame& clock_frame, const sim::World&) {
+    // PNGs already written are whole; frames.csv, written at the end, is not written.
+    if (stopRequested()) {
+      throw Interrupted("render: " + std::to_string(num_frames) +
+                        " frames rendered, their PNGs kept in " + out_dir +
+                        "/png, frames.csv not written; rerun the command to render");
+    }
     renderer.render(world.data(), frames);
     ++num_frames;
     const bool png = job.png_every > 0 && clock_frame.index % job.png_every == 0;
@@ -237,16 +247,16 @@ int renderEpisode(const std::string& config_path, const std::string& out_dir) {
         std::snprintf(name, sizeof(name), "png/%s_%05ld.png", camera_frame.camera_name.c_str(),
                       clock_frame.index);
         png_name = name;
-        cv::imwrite((fs::path(out_dir) / png_name).string(), toBgr(camera_frame.image));
+        media().writePng((fs::path(out_dir) / png_name).string(), toBgr(camera_frame.image));
       }
       frames_csv << clock_frame.index << ',' << formatNumber(clock_frame.t_s) << ','
                  << formatNumber(camera_frame.time_s) << ',' << csvEscape(camera_frame.camera_name)
                  << ',' << png_name << '\n';
     }
-    if (job.video) video.write(mosaic.compose(frames));
+    if (video) video->write(mosaic.compose(frames));
   });
   episode.run();
-  if (job.video) video.release();
+  video.reset();  // finishes the file
   writeFileAtomically((fs::path(out_dir) / "frames.csv").string(), frames_csv.str());
   if (world.warningCount() > 0) {
     std::fprintf(stderr, "ttlab render: MuJoCo raised %d warnings\n", world.warningCount());
@@ -268,7 +278,10 @@ TTLAB_REGISTER_SUBCOMMAND(
       app.add_option("config", args->config, "Render config (YAML), e.g. configs/render_demo.yaml")
           ->required();
       app.add_option("--out", args->out, "Output folder")->required();
-      return [args] { return renderEpisode(args->config, args->out); };
+      return [args] {
+        installInterruptHandlers();
+        return renderEpisode(args->config, args->out);
+      };
     });
 
 struct RigArgs {

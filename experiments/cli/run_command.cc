@@ -1,13 +1,13 @@
 // `ttlab run`, `ttlab merge` and `ttlab validate`: configs through the experiment harness.
 #include <CLI/CLI.hpp>
-#include <atomic>
-#include <csignal>
 #include <cstdio>
 #include <memory>
 
 #include "default_config.h"
+#include "experiments/cli/interrupt.h"
 #include "experiments/cli/subcommand.h"
 #include "experiments/harness/atomic_file.h"
+#include "experiments/harness/cancel.h"
 #include "experiments/harness/experiment.h"
 #include "experiments/harness/harness.h"
 #include "experiments/harness/provenance.h"
@@ -15,15 +15,6 @@
 
 namespace ttlab::experiments {
 namespace {
-
-std::atomic<bool> g_interrupted{false};
-
-void onInterrupt(int) {
-  g_interrupted = true;
-  // A second Ctrl-C stops at once.
-  std::signal(SIGINT, SIG_DFL);
-  std::signal(SIGTERM, SIG_DFL);
-}
 
 struct RunArgs {
   std::string config;
@@ -62,10 +53,11 @@ std::string checkShard(const std::string& text) {
 int reportRun(const RunArgs& args, const RunSummary& summary) {
   if (summary.cancelled) {
     std::fprintf(stderr,
-                 "ttlab: interrupted: %d of %d %s finished; rerun with --resume to continue\n",
+                 "ttlab: interrupted: %d of %d %s finished and kept in %s; rerun with --resume "
+                 "to continue\n",
                  summary.cells_resumed + summary.cells_run, summary.cells_total,
-                 args.shard.empty() ? "cells" : "pieces");
-    return 130;
+                 args.shard.empty() ? "cells" : "pieces", summary.out_dir.c_str());
+    return interruptedExitCode();
   }
   if (!args.shard.empty()) {
     if (!args.quiet) {
@@ -111,9 +103,8 @@ TTLAB_REGISTER_SUBCOMMAND(
           ->check(checkShard);
       return [args] {
         RunOptions options = toOptions(*args);
-        options.cancel = &g_interrupted;
-        std::signal(SIGINT, onInterrupt);
-        std::signal(SIGTERM, onInterrupt);
+        options.cancel = &stopFlag();
+        installInterruptHandlers();
         // A shard writes no summary of its own; provenance belongs to a whole run.
         return reportRun(*args, args->shard.empty() ? runRecordingProvenance(options)
                                                     : runExperimentConfig(options));

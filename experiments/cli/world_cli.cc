@@ -30,7 +30,9 @@
 #include <vector>
 
 #include "core/random.h"
+#include "experiments/cli/interrupt.h"
 #include "experiments/harness/atomic_file.h"
+#include "experiments/harness/cancel.h"
 #include "experiments/harness/config_tree.h"
 #include "experiments/harness/csv.h"
 #include "experiments/harness/params.h"
@@ -351,6 +353,12 @@ int runRecord(const std::string& config_path, const std::string& dataset_dir,
   });
   long total_frames = 0;
   for (int n = first; n < end; ++n) {
+    // The files are written whole at the end, so an interrupted recording leaves the old ones.
+    if (stopRequested()) {
+      throw Interrupted("record: " + std::to_string(n - first) + " of " +
+                        std::to_string(end - first) + " trajectories recorded, nothing written to " +
+                        out_dir + "; rerun the command to record");
+    }
     std::mt19937_64 rng = makeRng(job.seed, {static_cast<std::uint64_t>(n), 0});
     vision_rng = makeRng(job.seed, {static_cast<std::uint64_t>(n), 1});
     records.clear();
@@ -399,6 +407,7 @@ SubcommandAction setupRecord(CLI::App& app) {
         return parseShardSpec(text) ? "" : "expected I/N with 0 <= I < N, got " + text;
       });
   return [config, out, shard] {
+    installInterruptHandlers();
     return runRecord(*config, *out, shard->empty() ? std::nullopt : parseShardSpec(*shard));
   };
 }

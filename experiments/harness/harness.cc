@@ -53,7 +53,23 @@ void applyOverride(ConfigValue* root, const std::string& assignment) {
     throw ConfigError(where, key, "the value is not valid YAML");
   }
   resetLocations(&value, where);
-  root->setPath(key, std::move(value), where);
+  // A sweep entry's key is itself a params path ("vision.latency_s"), so everything after
+  // "sweep." names one entry of the sweep map, not maps nested below it.
+  constexpr std::string_view kSweepPrefix = "sweep.";
+  if (key.rfind(kSweepPrefix, 0) != 0) {
+    root->setPath(key, std::move(value), where);
+    return;
+  }
+  const std::string entry = key.substr(kSweepPrefix.size());
+  if (entry.empty()) throw ConfigError(where, key, "expected sweep.<params key>=[values]");
+  ConfigValue* sweep = root->find("sweep");
+  if (sweep == nullptr) {
+    root->set("sweep", ConfigValue::map(where), where);
+    sweep = root->find("sweep");
+  } else if (!sweep->isMap()) {
+    throw ConfigError(where, key, "cannot set a sweep entry: sweep is not a map");
+  }
+  sweep->set(entry, std::move(value), where);
 }
 
 std::string describe(const ConfigValue& v) {
@@ -141,6 +157,12 @@ void readTopLevel(const Params& top, ResolvedConfig* config) {
   if (config->runner == nullptr) {
     top.fail("experiment",
              "unknown experiment \"" + config->experiment + "\" (expected one of " + known + ")");
+  }
+  // Refused here rather than by the old name's factory, so that the error is located at the
+  // `experiment:` value and not at `params:`.
+  if (!config->runner->renamed_to.empty()) {
+    top.fail("experiment", "experiment \"" + config->experiment +
+                               "\" was renamed: use experiment: " + config->runner->renamed_to);
   }
   config->description = top.string("description", config->runner->description);
   config->seed = static_cast<std::uint64_t>(top.integer("seed", 1, 0));
@@ -401,13 +423,17 @@ void runTrials(const ResolvedConfig& config, RunState& run, const RunOptions& op
   std::mutex error_mutex;
   std::exception_ptr error;
   std::string error_where;
+  auto cancelled = [&] { return options.cancel != nullptr && options.cancel->load(); };
   auto worker = [&] {
-    while (!(options.cancel != nullptr && options.cancel->load())) {
+    while (!cancelled()) {
       const std::size_t i = next.fetch_add(1);
       if (i >= tasks.size() || i > first_failed.load()) return;
       try {
         runTask(config, tasks[i], progress);
       } catch (...) {
+        // Work cut short by a stop request (a training that polls the flag) is not a failure:
+        // its piece stays unfinished and the run reports itself cancelled.
+        if (cancelled()) return;
         std::lock_guard<std::mutex> lock(error_mutex);
         if (i < first_failed.load()) {
           const SweepCell& cell = config.cells[tasks[i].piece->piece.cell];

@@ -50,7 +50,9 @@ struct RunOptions {
   std::optional<std::uint64_t> seed;  // overrides the config's seed
   bool resume = false;
   bool progress = true;                 // progress on stderr
-  std::atomic<bool>* cancel = nullptr;  // set to stop after the cells in flight
+  // Once set, no trial starts; trials in flight end, and a prepare() that polls the stop flag
+  // (cancel.h) ends early. Finished cells stay saved; the summary says `cancelled`.
+  std::atomic<bool>* cancel = nullptr;
   std::optional<ShardSpec> shard;       // run only this shard's share (shard.h)
 };
 

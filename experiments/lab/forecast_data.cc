@@ -9,7 +9,9 @@
 #include "core/ball/ball_physics.h"
 #include "core/random.h"
 #include "experiments/harness/atomic_file.h"
+#include "experiments/harness/cancel.h"
 #include "experiments/harness/csv.h"
+#include "experiments/lab/nn_models.h"
 
 namespace ttlab::experiments {
 namespace {
@@ -127,6 +129,8 @@ nn::NnTrainOptions readTrainOptions(const Params& p, const nn::NnTrainOptions& d
   o.missing_prob = p.number("missing_prob", o.missing_prob, 0.0, 1.0);
   o.outlier_prob = p.number("outlier_prob", o.outlier_prob, 0.0, 1.0);
   o.clean_outliers_m = p.number("clean_outliers_m", o.clean_outliers_m, 0.0, 10.0);
+  // Minutes of training must yield to an interrupt (cancel.h).
+  o.stop_requested = [] { return stopRequested(); };
   return o;
 }
 
@@ -135,11 +139,8 @@ std::shared_ptr<const BallForecaster> loadForecasterModel(const std::string& pat
   const auto kind_at = text.find("\nkind ");
   const std::string kind =
       kind_at == std::string::npos ? "" : text.substr(kind_at + 6, text.find('\n', kind_at + 1) - kind_at - 6);
-  if (kind == "lstm") {
-    return std::make_shared<nn::LstmForecaster>(nn::LstmForecaster::fromBytes(text, path));
-  }
-  // Anything else goes to the TVAE loader, whose error names what is wrong with the file.
-  return std::make_shared<nn::TvaeForecaster>(nn::TvaeForecaster::fromBytes(text, path));
+  // Anything but an LSTM goes to the TVAE loader, whose error names what is wrong with the file.
+  return nnModels().fromBytes(kind == "lstm" ? "lstm" : "tvae", text, path);
 }
 
 void writeFlightCsv(const std::string& path, const FlightDataSet& data) {

@@ -66,7 +66,8 @@ FlightDataSet simulateFlights(const FlightDataConfig& config, std::uint64_t seed
 // optional and defaults to the struct's value.
 nn::TvaeConfig readTvaeConfig(const Params& p);
 nn::LstmConfig readLstmConfig(const Params& p);
-// readTrainOptions: unset keys keep `defaults`' values.
+// readTrainOptions: unset keys keep `defaults`' values; training stops when a stop is requested
+// (experiments/harness/cancel.h).
 nn::NnTrainOptions readTrainOptions(const Params& p, const nn::NnTrainOptions& defaults = {});
 
 // A saved TVAE or LSTM, whichever the file holds (std::runtime_error naming the path otherwise).

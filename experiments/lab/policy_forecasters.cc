@@ -11,6 +11,7 @@
 #include "core/random.h"
 #include "experiments/harness/atomic_file.h"
 #include "experiments/lab/forecast_data.h"
+#include "experiments/lab/nn_models.h"
 
 namespace ttlab::experiments {
 
@@ -110,9 +111,8 @@ std::shared_ptr<const BallForecaster> makePolicyForecaster(const PolicyForecaste
                                                      setup.tvae_samples);
   };
   if (setup.kind == "tvae" && !setup.tvae_model.empty()) {
-    auto model = std::make_shared<const nn::TvaeForecaster>(
-        nn::TvaeForecaster::fromBytes(readFile(setup.tvae_model), setup.tvae_model));
-    const nn::TvaeConfig config = model->config();
+    auto model = nnModels().fromBytes("tvae", readFile(setup.tvae_model), setup.tvae_model);
+    const nn::TvaeConfig config = nnModels().tvaeConfig(*model);
     return wrapTvae(std::move(model), config);
   }
   sim::EpisodeConfig train = episode;
@@ -133,9 +133,7 @@ std::shared_ptr<const BallForecaster> makePolicyForecaster(const PolicyForecaste
   options.seed = deriveSeed(setup.seed, {2});
   nn::TvaeConfig config = setup.tvae;
   config.dt_s = flights.empty() ? config.dt_s : flights.front().dt_s;
-  return wrapTvae(std::make_shared<const nn::TvaeForecaster>(
-                      nn::TvaeForecaster::train(flights, config, options)),
-                  config);
+  return wrapTvae(nnModels().trainTvae(flights, config, options), config);
 }
 
 LatticeForecaster::LatticeForecaster(std::shared_ptr<const BallForecaster> model, double dt_s,

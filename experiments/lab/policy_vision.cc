@@ -6,13 +6,13 @@
 #include <stdexcept>
 
 #include <opencv2/imgproc.hpp>
-#include <opencv2/videoio.hpp>
 
 #include "core/check.h"
 #include "core/forecast/physics_forecaster.h"
 #include "experiments/harness/params.h"
 #include "experiments/lab/vision_rendered.h"
 #include "sim/camera_rig.h"
+#include "experiments/lab/media.h"
 #include "sim/renderer.h"
 #include "sim/world.h"
 #include "vision/detection_sim.h"
@@ -113,11 +113,11 @@ struct VisionObserver::Cameras {
   vision::ConsensusResult result;
   vision::SimulatedDetections simulated;
   std::vector<vision::Observation> observations;
-  std::unique_ptr<sim::Renderer> renderer;
+  std::unique_ptr<FrameRenderer> renderer;
   std::vector<sim::CameraImage> frames;
   std::unique_ptr<vision::BallDetector> detector;
   cv::Mat rgb;
-  cv::VideoWriter video;
+  std::unique_ptr<VideoFile> video;
   cv::Mat mosaic, tile;
   int columns = 1;
 };
@@ -135,7 +135,7 @@ VisionObserver::VisionObserver(const PolicyVision& vision, std::uint64_t seed,
 }
 
 VisionObserver::~VisionObserver() {
-  if (cameras_ && cameras_->video.isOpened()) cameras_->video.release();
+  if (cameras_) cameras_->video.reset();  // finishes the file
 }
 
 int VisionObserver::poll(std::vector<BallObservation>* out) {
@@ -203,7 +203,7 @@ BallObservation VisionObserver::consensusFrame(const sim::CameraFrame& frame, co
   }
   vision::consensusTriangulate(*cams.model, cams.observations, c.consensus, &cams.workspace,
                                &cams.result);
-  if (cams.video.isOpened()) {
+  if (cams.video) {
     // Tiles at half resolution, detections circled (green: supporters of the consensus point).
     for (int i = 0; i < static_cast<int>(cams.frames.size()); ++i) {
       const sim::RgbImage& im = cams.frames[i].image;
@@ -227,7 +227,7 @@ BallObservation VisionObserver::consensusFrame(const sim::CameraFrame& frame, co
     std::snprintf(label, sizeof(label), "t = %.3f s  %s", frame.t_s, visionModeName(c.mode));
     cv::putText(cams.mosaic, label, cv::Point(8, 20), cv::FONT_HERSHEY_SIMPLEX, 0.55,
                 cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
-    cams.video.write(cams.mosaic);
+    cams.video->write(cams.mosaic);
   }
   BallObservation o;
   o.t_s = frame.t_s;
@@ -305,7 +305,7 @@ void VisionObserver::onFrame(const sim::CameraFrame& frame, const sim::World& wo
     cameras_->model = std::make_unique<vision::ConsensusModel>(cameras_->rig);
     cameras_->workspace.reserve(2 * static_cast<int>(cameras_->rig.cameras.size()));
     if (c.mode == VisionMode::kRendered || !video_path_.empty()) {
-      cameras_->renderer = std::make_unique<sim::Renderer>(world.model(), render_options);
+      cameras_->renderer = media().makeRenderer(world.model(), render_options);
       TTLAB_CHECK(cameras_->renderer->numCameras() == static_cast<int>(cameras_->rig.cameras.size()),
                   "VisionObserver", "renderer has ", cameras_->renderer->numCameras(),
                   " cameras, the rig ", cameras_->rig.cameras.size());
@@ -320,10 +320,10 @@ void VisionObserver::onFrame(const sim::CameraFrame& frame, const sim::World& wo
       const cv::Size size(cameras_->columns * (render_options.width_px / 2),
                           rows * (render_options.height_px / 2));
       cameras_->mosaic = cv::Mat::zeros(size, CV_8UC3);
-      cameras_->video.open(video_path_, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), c.video_fps,
-                           size);
-      if (!cameras_->video.isOpened()) {
-        throw std::runtime_error("VisionObserver: cannot write the video " + video_path_);
+      try {
+        cameras_->video = media().openVideo(video_path_, c.video_fps, size);
+      } catch (const std::runtime_error& e) {
+        throw std::runtime_error(std::string("VisionObserver: ") + e.what());
       }
     }
   }

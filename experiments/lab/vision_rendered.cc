@@ -4,6 +4,7 @@
 
 #include "experiments/harness/params.h"
 #include "sim/camera_rig.h"
+#include "experiments/lab/media.h"
 #include "sim/renderer.h"
 #include "sim/world.h"
 #include "vision/detection_sim.h"
@@ -22,7 +23,7 @@ RenderedLab::RenderedLab(int cameras) {
   world_->resetHome();
   world_->forward();
   const sim::RenderOptions options;
-  renderer_ = std::make_unique<sim::Renderer>(world_->model(), options);
+  renderer_ = media().makeRenderer(world_->model(), options);
   for (const sim::CameraModel& cam : sim::camerasFromModel(*world_->model(), *world_->data(),
                                                           options.width_px, options.height_px)) {
     rig_.cameras.push_back(vision::cameraFromProjection(cam.name, sim::projectionMatrix(cam),

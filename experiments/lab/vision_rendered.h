@@ -20,12 +20,12 @@
 
 namespace ttlab::sim {
 class World;
-class Renderer;
 }  // namespace ttlab::sim
 
 namespace ttlab::experiments {
 
 class Params;
+class FrameRenderer;
 
 class RenderedLab {
  public:
@@ -46,7 +46,7 @@ class RenderedLab {
 
  private:
   std::unique_ptr<sim::World> world_;
-  std::unique_ptr<sim::Renderer> renderer_;
+  std::unique_ptr<FrameRenderer> renderer_;
   vision::CameraRig rig_;
 };
 

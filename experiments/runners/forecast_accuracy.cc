@@ -38,6 +38,7 @@
 #include "experiments/harness/experiment.h"
 #include "experiments/lab/forecast_data.h"
 #include "experiments/lab/forecast_vision.h"
+#include "experiments/lab/nn_models.h"
 #include "experiments/harness/harness.h"
 #include "experiments/harness/stats.h"
 
@@ -197,18 +198,17 @@ struct ForecastBench {
       if (m == "tvae") {
         models[m] = !s.tvae_model.empty()
                         ? loadForecasterModel(s.tvae_model)
-                        : std::make_shared<nn::TvaeForecaster>(
-                              nn::TvaeForecaster::train(train.observed, s.tvae, tvae_options));
+                        : nnModels().trainTvae(train.observed, s.tvae, tvae_options);
       }
       if (m == "lstm") {
         models[m] = !s.lstm_model.empty()
                         ? loadForecasterModel(s.lstm_model)
-                        : std::make_shared<nn::LstmForecaster>(
-                              nn::LstmForecaster::train(train.observed, s.lstm, options));
+                        : nnModels().trainLstm(train.observed, s.lstm, options);
       }
     }
     // Inference runs in the trials, possibly on several harness threads: one torch thread each.
-    nn::setTorchThreads(1);
+    // (LibTorch is loaded only when a network is among the models.)
+    if (models.count("tvae") > 0 || models.count("lstm") > 0) nnModels().setTorchThreads(1);
   }
 
   // 1 if test flight i touched the net, 0 if not, NaN if unknown.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include "core/check.h"
 #include "core/forecast/nn/torch_support.h"
@@ -27,6 +28,10 @@ double trainEpoch(int epoch, const NnTrainOptions& options, const EarlyStoppingT
   const int batches = static_cast<int>((order->size() + options.batch_size - 1) / options.batch_size);
   double train_sum = 0;
   for (int bi = 0; bi < batches; ++bi) {
+    if (options.stop_requested && options.stop_requested()) {
+      throw TrainingStopped("training stopped on request in epoch " + std::to_string(epoch) +
+                            ", batch " + std::to_string(bi + 1) + " of " + std::to_string(batches));
+    }
     const std::size_t s = static_cast<std::size_t>(bi) * options.batch_size;
     const std::size_t e = std::min(order->size(), s + options.batch_size);
     optimizer->zero_grad();

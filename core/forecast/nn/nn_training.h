@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -44,6 +45,15 @@ struct NnTrainOptions {
   double clean_outliers_m = 0.0;
   std::function<void(const EpochReport&)> on_epoch;                 // optional
   std::function<void(int epoch, int batch, int batches)> on_batch;  // optional progress
+  // Optional: polled before every mini-batch; true ends training with TrainingStopped, so that a
+  // caller can honour an interrupt within one batch.
+  std::function<bool()> stop_requested;
+};
+
+// Training ended early because NnTrainOptions::stop_requested returned true; no model results.
+class TrainingStopped : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
 };
 
 struct TrainReport {

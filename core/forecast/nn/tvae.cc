@@ -53,16 +53,6 @@ std::vector<int> iota(int n) {
 
 }  // namespace
 
-TvaeOutput parseTvaeOutput(const std::string& text) {
-  if (text == "absolute") return TvaeOutput::kAbsolute;
-  if (text == "residual") return TvaeOutput::kResidual;
-  throw std::invalid_argument("TVAE output \"" + text + "\", expected absolute or residual");
-}
-
-const char* tvaeOutputName(TvaeOutput output) {
-  return output == TvaeOutput::kResidual ? "residual" : "absolute";
-}
-
 TvaeForecaster TvaeForecaster::train(std::span<const SampledTrajectory> trajectories,
                                      const TvaeConfig& config, const NnTrainOptions& options,
                                      TrainReport* report) {

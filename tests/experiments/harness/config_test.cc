@@ -149,6 +149,31 @@ TEST(ConfigTest, OverrideErrorsNameTheAssignment) {
             "--set trials.x=1: trials: cannot set a key below a value that is not a map");
 }
 
+TEST(ConfigTest, SetAddressesOneSweepEntryWhoseKeyIsAParamsPath) {
+  const ResolvedConfig replaced = resolve(kGood, {"sweep.samples=[7]"});
+  EXPECT_EQ(replaced.sweep_keys, (std::vector<std::string>{"distribution", "samples"}));
+  EXPECT_EQ(replaced.cells.size(), 2u);
+  const ResolvedConfig added = resolve(kGood, {"sweep.sd=[0.5, 1, 2]"});
+  EXPECT_EQ(added.sweep_keys, (std::vector<std::string>{"distribution", "samples", "sd"}));
+  EXPECT_EQ(added.cells.size(), 2u * 3u * 3u);
+  // The shipped config whose sweep key is a path: the entry is replaced, not nested below it.
+  RunOptions options;
+  options.config_path = std::string(TTLAB_TEST_SOURCE_DIR) + "/configs/latency_sweep.yaml";
+  options.overrides = {"sweep.vision.latency_s=[0,0.01]"};
+  const ResolvedConfig latency = resolveConfig(options);
+  EXPECT_EQ(latency.sweep_keys, (std::vector<std::string>{"vision.latency_s", "planning_time_s"}));
+  EXPECT_EQ(latency.cells.size(), 2u * 3u);
+  EXPECT_EQ(errorOf(kGood, {"sweep.=[1]"}), "--set sweep.=[1]: sweep.: expected sweep.<params key>=[values]");
+  EXPECT_EQ(errorOf("experiment: interval_coverage\nsweep: 3\n", {"sweep.samples=[1]"}),
+            "--set sweep.samples=[1]: sweep.samples: cannot set a sweep entry: sweep is not a map");
+}
+
+TEST(ConfigTest, ARenamedExperimentIsRefusedAtItsExperimentKey) {
+  EXPECT_EQ(errorOf("seed: 1\nexperiment: fig_4_3\n"),
+            "configs/x.yaml:2:13: experiment: experiment \"fig_4_3\" was renamed: use experiment: "
+            "forecast_error_vs_horizon");
+}
+
 TEST(ConfigTest, PlotAndReferenceBlocksAreValidated) {
   EXPECT_EQ(errorOf("experiment: interval_coverage\nplots:\n  - {file: a.svg, x: samples, y: covered}\n"),
             "configs/x.yaml:3:12: plots[0].file: expected a file name ending in .png, got \"a.svg\"");

@@ -1,0 +1,62 @@
+// The module ttlab_media_module (experiments/lab/media.h): sim/renderer.h with OSMesa, and
+// OpenCV's videoio and imgcodecs.
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
+#include <stdexcept>
+
+#include "experiments/lab/media.h"
+
+namespace ttlab::experiments {
+namespace {
+
+class OsMesaRenderer final : public FrameRenderer {
+ public:
+  OsMesaRenderer(const mjModel* model, const sim::RenderOptions& options,
+                 const std::vector<std::string>& camera_names)
+      : renderer_(model, options, camera_names) {}
+  void render(mjData* data, std::vector<sim::CameraImage>& frames) override {
+    renderer_.render(data, frames);
+  }
+  int numCameras() const override { return renderer_.numCameras(); }
+  const std::vector<int>& cameraIds() const override { return renderer_.cameraIds(); }
+
+ private:
+  sim::Renderer renderer_;
+};
+
+class OpenCvVideo final : public VideoFile {
+ public:
+  OpenCvVideo(const std::string& path, double fps, cv::Size size)
+      : writer_(path, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), fps, size) {
+    if (!writer_.isOpened()) throw std::runtime_error("cannot write the video " + path);
+  }
+  ~OpenCvVideo() override { writer_.release(); }
+  void write(const cv::Mat& bgr) override { writer_.write(bgr); }
+
+ private:
+  cv::VideoWriter writer_;
+};
+
+class OsMesaOpenCvMedia final : public Media {
+ public:
+  std::unique_ptr<FrameRenderer> makeRenderer(
+      const mjModel* model, const sim::RenderOptions& options,
+      const std::vector<std::string>& camera_names) const override {
+    return std::make_unique<OsMesaRenderer>(model, options, camera_names);
+  }
+  std::unique_ptr<VideoFile> openVideo(const std::string& path, double fps,
+                                       cv::Size size) const override {
+    return std::make_unique<OpenCvVideo>(path, fps, size);
+  }
+  void writePng(const std::string& path, const cv::Mat& bgr) const override {
+    if (!cv::imwrite(path, bgr)) throw std::runtime_error("cannot write " + path);
+  }
+};
+
+}  // namespace
+}  // namespace ttlab::experiments
+
+extern "C" const void* ttlab_module_ttlab_media_module() {
+  static const ttlab::experiments::OsMesaOpenCvMedia media;
+  return &media;
+}
