@@ -1,5 +1,8 @@
 // The module ttlab_media_module (experiments/lab/media.h): sim/renderer.h with OSMesa, and
 // OpenCV's videoio and imgcodecs.
+#include <GL/osmesa.h>
+#include <dlfcn.h>
+
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 #include <stdexcept>
@@ -8,6 +11,21 @@
 
 namespace ttlab::experiments {
 namespace {
+
+// MuJoCo loads its OpenGL functions through the global symbol scope (OSMesaGetProcAddress), but a
+// module's libraries are loaded into a local one: put libOSMesa into the global scope, once.
+void makeOsMesaGlobal() {
+  static const bool done = [] {
+    Dl_info info{};
+    if (::dladdr(reinterpret_cast<void*>(&OSMesaGetProcAddress), &info) == 0 ||
+        info.dli_fname == nullptr ||
+        ::dlopen(info.dli_fname, RTLD_NOW | RTLD_NOLOAD | RTLD_GLOBAL) == nullptr) {
+      throw std::runtime_error("cannot make libOSMesa's symbols global for MuJoCo");
+    }
+    return true;
+  }();
+  (void)done;
+}
 
 class OsMesaRenderer final : public FrameRenderer {
  public:
@@ -42,6 +60,7 @@ class OsMesaOpenCvMedia final : public Media {
   std::unique_ptr<FrameRenderer> makeRenderer(
       const mjModel* model, const sim::RenderOptions& options,
       const std::vector<std::string>& camera_names) const override {
+    makeOsMesaGlobal();
     return std::make_unique<OsMesaRenderer>(model, options, camera_names);
   }
   std::unique_ptr<VideoFile> openVideo(const std::string& path, double fps,

@@ -175,7 +175,7 @@ TEST(Interrupt, RecordingEndsWithinASecondAndLeavesTheEarlierDataSet) {
 TEST(Interrupt, RenderingEndsWithinASecondKeepingWholePngs) {
   TempDir dir;
   writeText(dir / "render.yaml",
-            "timestep_s: 0.002\ncameras: 2\nduration_s: 1000\nframe_rate_hz: 60\n"
+            "timestep_s: 0.002\ncameras: 2\nduration_s: 60\nframe_rate_hz: 60\n"
             "image: {width_px: 160, height_px: 120}\noutput: {png_every: 1, video: false}\n");
   const Interrupted r = interruptWhen("render " + dir / "render.yaml" + " --out " + dir / "out",
                                       dir / "log.txt", anyFileIn(dir / "out/png"), SIGINT);
