@@ -14,6 +14,7 @@ void simulateDetections(const CameraRig& rig, const Eigen::Vector3d& p_W,
   TTLAB_CHECK(options.outlier_prob >= 0.0 && options.outlier_prob <= 1.0, "simulateDetections",
               "outlier_prob is ", options.outlier_prob, ", expected in [0, 1]");
   out->observations.clear();
+  out->is_inlier.clear();
   out->visible = 0;
   out->inliers = 0;
   std::normal_distribution<double> noise(0.0, 1.0);
@@ -31,8 +32,10 @@ void simulateDetections(const CameraRig& rig, const Eigen::Vector3d& p_W,
     const double rv = unit(rng) * cam.intrinsics().height_px - 0.5;
     if (outlier) {
       out->observations.push_back({i, ru, rv});
+      out->is_inlier.push_back(false);
     } else if (sees) {
       out->observations.push_back({i, uv->x() + du, uv->y() + dv});
+      out->is_inlier.push_back(true);
       ++out->inliers;
     }
   }

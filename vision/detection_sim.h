@@ -24,6 +24,7 @@ struct DetectionSimOptions {
 
 struct SimulatedDetections {
   std::vector<Observation> observations;  // capacity kept across calls
+  std::vector<bool> is_inlier;            // per observation: the ball (not a random pixel)
   int visible = 0;  // cameras that see the ball
   int inliers = 0;  // observations that are the ball (not replaced)
 };

@@ -428,10 +428,13 @@ std::string renderBench(const std::string& root, const std::string& doc_file, co
          file + "](" + relativeLink(doc_file, file) + ").\n";
 }
 
-// One row of headline.yaml.
+// One row of headline.yaml: ours from a result folder (`result`) or from a benchmark
+// (`bench`: an area's JSON, `benchmark`: one benchmark's name in it).
 struct HeadlineRow {
   std::string artefact;
   std::string result;
+  std::string bench;
+  std::string benchmark;
   std::string config;
   std::vector<std::pair<std::string, std::string>> row;
   std::string column;
@@ -450,7 +453,12 @@ std::vector<HeadlineRow> readHeadline(const std::string& path) {
     Params p(item, key);
     HeadlineRow h;
     h.artefact = p.string("artefact");
-    h.result = p.string("result");
+    h.bench = p.string("bench", "");
+    if (h.bench.empty()) {
+      h.result = p.string("result");
+    } else {
+      h.benchmark = p.string("benchmark");
+    }
     h.config = p.string("config");
     h.column = p.string("column");
     const ConfigValue* match = p.raw("row");
@@ -479,8 +487,41 @@ std::string thesisFromConfig(const std::string& root, const HeadlineRow& h) {
   return "";
 }
 
+// Ours of a benchmark row: the median CPU time of its repetitions in ms, and their range.
+std::vector<std::string> benchHeadlineCells(const std::string& root, const std::string& doc_file,
+                                            const HeadlineRow& h, const std::string& where) {
+  const std::string file = std::string(kResultsDir) + "/bench/" + h.bench + ".json";
+  const fs::path path = fs::path(root) / file;
+  const std::string thesis = thesisFromConfig(root, h);
+  if (!fs::exists(path)) return {h.artefact, thesis, "not recorded yet", "—"};
+  std::vector<std::pair<std::string, BenchRuns>> runs;
+  try {
+    runs = benchRuns(nlohmann::json::parse(readFile(path.string())), h.benchmark);
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(path.string() + ": not Google Benchmark JSON: " + e.what());
+  }
+  const auto it = std::find_if(runs.begin(), runs.end(),
+                               [&](const auto& r) { return r.first == h.benchmark; });
+  if (it == runs.end()) {
+    throw ConfigError(Location{where, 0, 0}, "benchmark",
+                      file + " has no benchmark \"" + h.benchmark + "\"");
+  }
+  const std::map<std::string, double> kToMs = {{"ns", 1e-6}, {"us", 1e-3}, {"ms", 1.0}, {"s", 1e3}};
+  const auto unit = kToMs.find(it->second.unit);
+  if (unit == kToMs.end()) {
+    throw std::runtime_error(path.string() + ": unknown time_unit \"" + it->second.unit + "\"");
+  }
+  const std::vector<double>& cpu = it->second.cpu;
+  const auto [lo, hi] = std::minmax_element(cpu.begin(), cpu.end());
+  return {h.artefact, thesis,
+          number4(unit->second * median(cpu)) + " CPU, range [" + number4(unit->second * *lo) + ", " +
+              number4(unit->second * *hi) + "]",
+          "[" + h.bench + "](" + relativeLink(doc_file, file) + ")"};
+}
+
 std::vector<std::string> headlineCells(const std::string& root, const std::string& doc_file,
                                        const HeadlineRow& h, const std::string& where) {
+  if (!h.bench.empty()) return benchHeadlineCells(root, doc_file, h, where);
   const std::string dir = std::string(kResultsDir) + "/" + h.result;
   const fs::path report = fs::path(root) / dir / "REPORT.md";
   std::string thesis = thesisFromConfig(root, h);

@@ -18,7 +18,8 @@
 //       Google Benchmark JSON bench/AREA.json (experiments/bench/record.sh): per benchmark the
 //       median real and CPU time over the repetitions, the CPU time's range, and the machine.
 //   results:headline
-//       the rows that headline.yaml lists: thesis artefact, thesis value, ours with its interval,
+//       the rows that headline.yaml lists: thesis artefact, thesis value, ours with its interval
+//       (a `bench:` row: the benchmark's median CPU time in ms and the range of its repetitions),
 //       a link to the full result.
 //
 // Generation reads only files, never the clock, so the same files give the same text: --check

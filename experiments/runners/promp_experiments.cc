@@ -7,7 +7,6 @@
 //   promp_parameter_convergence  figure 2.7: parameter error vs demonstrations on the adversarial
 //                            4-DoF reference of section 2.4.1 (DoFs 3, 4 = DoF 1 +- DoF 2)
 #include <Eigen/Eigenvalues>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -48,11 +47,13 @@ std::vector<Demonstration> sampleDemonstrations(const ProMP& p, int count, int m
 }
 
 // ---------------------------------------------------------------------------------------------
-// Table 2.1.
+// Table 2.1: what the two operators compute, per KD. Their speed is build/bin/promp_bench's
+// (BM_ConditionJointSpace, BM_ConditionTaskSpace): clock readings differ from run to run, so they
+// stay out of the results, which are byte-identical for a config and seed.
 
-class LatencyExperiment final : public Experiment {
+class ConditioningAccuracyExperiment final : public Experiment {
  public:
-  explicit LatencyExperiment(const Params& params)
+  explicit ConditioningAccuracyExperiment(const Params& params)
       : kd_(static_cast<int>(params.integer("kd", std::nullopt, 21))),
         model_seed_(static_cast<std::uint64_t>(params.integer("model_seed", 2020, 0))),
         offset_m_(params.number("target_offset_m", 0.08, 0.0, 0.5)) {
@@ -60,37 +61,40 @@ class LatencyExperiment final : public Experiment {
   }
 
   std::vector<MetricSpec> metrics() const override {
-    return {{"joint_space_ms"}, {"task_space_ms"}, {"gauss_newton_iterations"}};
+    return {{"joint_residual_rad"},
+            {"task_residual_m"},
+            {"gauss_newton_iterations"},
+            {"gauss_newton_converged", MetricSpec::Kind::kRate}};
   }
 
   void prepare(std::mt19937_64&) override {
     prior_ = std::make_unique<ProMP>(syntheticStrikeProMP(kd_ / 7, model_seed_));
   }
 
+  // A random start posture and a target offset_m_ from the mean racket position in a random
+  // direction. joint_residual_rad: the largest deviation of the conditioned mean at z = 0 from the
+  // joint state it was conditioned on (the sensor noise Sigma_y's share only); task_residual_m:
+  // the distance of the conditioned mean racket position at z = 0.5 from the target (known to
+  // 1 cm).
   TrialRecord runTrial(std::int64_t, std::mt19937_64& rng) const override {
-    // Random targets per trial; workspaces sized (and warmed) outside the timed calls.
     std::normal_distribution<double> normal(0.0, 1.0);
     const WamKinematics wam = strikeKinematics();
     ConditionWorkspace joint_ws(7, prior_->basisSize());
     TaskSpaceWorkspace task_ws(7, prior_->basisSize());
     ProMP out = *prior_;
-    const Gaussian start = prior_->marginal(0.0);
-    Eigen::VectorXd q = start.mean;
+    Eigen::VectorXd q = prior_->marginal(0.0).mean;
     for (int d = 0; d < 7; ++d) q[d] += 0.05 * normal(rng);
     Eigen::Vector3d offset(normal(rng), normal(rng), normal(rng));
     offset *= offset_m_ / offset.norm();
-    const Eigen::Vector3d mu_x = taskSpaceDistribution(*prior_, wam, 0.5).mean + offset;
+    const double z = 0.5;
+    const Eigen::Vector3d mu_x = taskSpaceDistribution(*prior_, wam, z).mean + offset;
     const Eigen::Matrix3d sigma_x = 1e-4 * Eigen::Matrix3d::Identity();
     prior_->conditionJoint(0.0, Derivative::kPosition, 1.0, q, joint_ws, out);
-
-    using Clock = std::chrono::steady_clock;
-    const auto t0 = Clock::now();
-    prior_->conditionJoint(0.0, Derivative::kPosition, 1.0, q, joint_ws, out);
-    const auto t1 = Clock::now();
-    const LaplaceInfo info = conditionTaskSpace(*prior_, wam, 0.5, mu_x, sigma_x, task_ws, out);
-    const auto t2 = Clock::now();
-    const auto ms = [](auto d) { return std::chrono::duration<double, std::milli>(d).count(); };
-    return {ms(t1 - t0), ms(t2 - t1), static_cast<double>(info.iterations)};
+    const double joint_residual = (out.marginal(0.0).mean - q).cwiseAbs().maxCoeff();
+    const LaplaceInfo info = conditionTaskSpace(*prior_, wam, z, mu_x, sigma_x, task_ws, out);
+    const double task_residual = (taskSpaceDistribution(out, wam, z).mean - mu_x).norm();
+    return {joint_residual, task_residual, static_cast<double>(info.iterations),
+            info.converged ? 1.0 : 0.0};
   }
 
  private:
@@ -353,9 +357,19 @@ class ParameterConvergenceExperiment final : public Experiment {
   std::unique_ptr<ProMP> reference_;
 };
 
-TTLAB_REGISTER_EXPERIMENT("promp_latency",
-                          "Table 2.1: joint/task-space ProMP conditioning time vs KD (D = 7)",
-                          [](const Params& p) { return std::make_unique<LatencyExperiment>(p); });
+TTLAB_REGISTER_EXPERIMENT(
+    "promp_conditioning_accuracy",
+    "Table 2.1's operators: joint/task-space ProMP conditioning residuals vs KD (D = 7)",
+    [](const Params& p) { return std::make_unique<ConditioningAccuracyExperiment>(p); });
+// The timing runner's times are build/bin/promp_bench's now; its config runs the accuracy runner.
+static const bool kLatencyReplaced = ExperimentRegistry::instance().add(
+    {"promp_latency", "replaced: promp_conditioning_accuracy and build/bin/promp_bench",
+     [](const Params& p) -> std::unique_ptr<Experiment> {
+       p.fail("", "experiment \"promp_latency\" was replaced: its times are build/bin/promp_bench "
+                  "(BM_ConditionJointSpace, BM_ConditionTaskSpace); use experiment: "
+                  "promp_conditioning_accuracy for its results");
+     },
+     "promp_conditioning_accuracy"});
 TTLAB_REGISTER_EXPERIMENT(
     "promp_condition_number", "Figure 2.4: condition number of Sigma_w vs demonstrations",
     [](const Params& p) { return std::make_unique<ConditionNumberExperiment>(p); });

@@ -30,8 +30,6 @@
 // `vision_consensus_timing` (configs/table_3_2.yaml): the thread CPU time of one consensus call,
 // the mean over `repeats` pre-generated frames with 10% outliers (table 3.2); vision_bench
 // BM_Consensus measures the same.
-#include <time.h>
-
 #include <cmath>
 #include <memory>
 #include <optional>
@@ -499,22 +497,32 @@ class RenderedConsensusAccuracy final : public Experiment {
   std::unique_ptr<vision::ConsensusModel> model_;
 };
 
-class ConsensusTiming final : public Experiment {
+// Table 3.2's frames (10% outliers) and what one consensus call keeps of them: its supporters
+// against the observations that are the ball. Its run time is build/bin/vision_bench's
+// (BM_Consensus, BM_ConsensusRobust): clock readings differ from run to run, so they stay out of
+// the results, which are byte-identical for a config and seed.
+class ConsensusSupport final : public Experiment {
  public:
-  explicit ConsensusTiming(const Params& p)
+  explicit ConsensusSupport(const Params& p)
       : rig_spec_(p, static_cast<int>(p.integer("cameras", 4, 2, 1000))) {
     refuseRenamedKeys(p, kRenamedVisionKeys);
+    if (p.has("repeats")) {
+      p.fail("repeats", "timing repeats are build/bin/vision_bench's (BM_Consensus); one trial is "
+                        "one frame");
+    }
+    options_ = consensusOptions(p);
     options_.method = vision::parseConsensusMethod(p.choice("consensus", {"alg7", "robust"}));
-    options_.epsilon_px = p.number("epsilon_px", 4.0, 1e-6);
-    options_.workspace_W = box(p, "gate_m", vision::kTablePlayVolume_W);
     sim_.noise_px = p.number("pixel_noise_px", 1.3, 0.0);
     sim_.outlier_prob = p.number("detection_outlier_prob", 0.1, 0.0, 1.0);
-    repeats_ = static_cast<int>(p.integer("repeats", 200, 1, 1000000));
     workspace_W_ = box(p, "workspace_m", kWorkspace_W);
   }
 
   std::vector<MetricSpec> metrics() const override {
-    return {{"run_time_ms", MetricSpec::Kind::kMean}};
+    return {{"found", MetricSpec::Kind::kRate},
+            {"support", MetricSpec::Kind::kMean},
+            {"outliers", MetricSpec::Kind::kMean},
+            {"outliers_kept", MetricSpec::Kind::kMean},
+            {"inliers_dropped", MetricSpec::Kind::kMean}};
   }
 
   void prepare(std::mt19937_64&) override {
@@ -522,33 +530,34 @@ class ConsensusTiming final : public Experiment {
     model_ = std::make_unique<vision::ConsensusModel>(rig_);
   }
 
+  // outliers: the frame's random-pixel reports; outliers_kept: those among the supporters;
+  // inliers_dropped: reports of the ball that are not supporters (all of them when nothing is
+  // found).
   TrialRecord runTrial(std::int64_t, std::mt19937_64& rng) const override {
-    std::vector<vision::SimulatedDetections> frames(repeats_);
-    for (auto& f : frames) {
-      vision::simulateDetections(rig_, vision::uniformInBox(workspace_W_, rng), sim_, rng, &f);
+    thread_local vision::ConsensusWorkspace workspace;
+    thread_local vision::ConsensusResult result;
+    thread_local vision::SimulatedDetections detections;
+    vision::simulateDetections(rig_, vision::uniformInBox(workspace_W_, rng), sim_, rng,
+                               &detections);
+    vision::consensusTriangulate(*model_, detections.observations, options_, &workspace, &result);
+    const int observations = static_cast<int>(detections.observations.size());
+    int outliers_kept = 0, inliers_kept = 0;
+    if (result.found) {
+      for (int i : result.inliers) {
+        outliers_kept += !detections.is_inlier[i];
+        inliers_kept += detections.is_inlier[i];
+      }
     }
-    vision::ConsensusWorkspace workspace(static_cast<int>(rig_.cameras.size()));
-    vision::ConsensusResult result;
-    vision::consensusTriangulate(*model_, frames[0].observations, options_, &workspace, &result);
-    int found = 0;
-    // This thread's CPU time: other work on the shared cores does not inflate it.
-    timespec start{}, stop{};
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &start);
-    for (const auto& f : frames) {
-      vision::consensusTriangulate(*model_, f.observations, options_, &workspace, &result);
-      found += result.found;
-    }
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &stop);
-    // `found` is used so the loop cannot be optimised away.
-    const double ms = 1e3 * (stop.tv_sec - start.tv_sec) + 1e-6 * (stop.tv_nsec - start.tv_nsec);
-    return {found >= 0 ? ms / repeats_ : ms};
+    return {result.found ? 1.0 : 0.0, static_cast<double>(result.found ? result.support : 0),
+            static_cast<double>(observations - detections.inliers),
+            static_cast<double>(outliers_kept),
+            static_cast<double>(detections.inliers - inliers_kept)};
   }
 
  private:
   RigSpec rig_spec_;
   vision::ConsensusOptions options_;
   vision::DetectionSimOptions sim_;
-  int repeats_ = 200;
   Eigen::AlignedBox3d workspace_W_;
   CameraRig rig_;
   std::unique_ptr<vision::ConsensusModel> model_;
@@ -716,9 +725,18 @@ TTLAB_REGISTER_EXPERIMENT(
     });
 
 TTLAB_REGISTER_EXPERIMENT(
-    "vision_consensus_timing",
-    "Run time of one consensus triangulation vs cameras (thesis table 3.2)",
-    [](const Params& p) { return std::make_unique<ConsensusTiming>(p); });
+    "vision_consensus_support",
+    "Table 3.2's frames: what one consensus call keeps, supporters vs true detections, vs cameras",
+    [](const Params& p) { return std::make_unique<ConsensusSupport>(p); });
+// The timing runner's times are build/bin/vision_bench's now; its config runs the support runner.
+static const bool kTimingReplaced = ExperimentRegistry::instance().add(
+    {"vision_consensus_timing", "replaced: vision_consensus_support and build/bin/vision_bench",
+     [](const Params& p) -> std::unique_ptr<Experiment> {
+       p.fail("", "experiment \"vision_consensus_timing\" was replaced: its times are "
+                  "build/bin/vision_bench (BM_Consensus, BM_ConsensusRobust); use experiment: "
+                  "vision_consensus_support for its results");
+     },
+     "vision_consensus_support"});
 
 }  // namespace
 }  // namespace ttlab::experiments

@@ -1,5 +1,5 @@
-experiment: promp_latency
-description: "ProMP conditioning latency vs KD (thesis table 2.1)"
+experiment: promp_conditioning_accuracy
+description: "ProMP conditioning residuals vs KD (thesis table 2.1's operators)"
 seed: 1
 trials: 1000
 sweep:
@@ -8,7 +8,7 @@ params:
   model_seed: 2020
   target_offset_m: 0.08
 reference:
-  source: "Thesis table 2.1 (Intel i7-6500U laptop, mean of 1000 runs)"
+  source: "Thesis table 2.1 (Intel i7-6500U laptop, mean of 1000 runs); ours: build/bin/promp_bench"
   rows:
     - kd: 35
       joint_space_ms: 0.0448
@@ -29,16 +29,11 @@ reference:
       joint_space_ms: 1.2095
       task_space_ms: 2.3173
 plots:
-  - file: joint_space.png
+  - file: task_residual.png
     x: kd
-    y: joint_space_ms
-    logy: true
-    title: "Joint-space conditioning time vs KD (ours vs thesis table 2.1)"
-  - file: task_space.png
-    x: kd
-    y: task_space_ms
-    logy: true
-    title: "Task-space conditioning time vs KD (ours vs thesis table 2.1)"
+    y: task_residual_m
+    reference: false
+    title: "Task-space conditioning: conditioned racket mean to target (m) vs KD"
 provenance:
-  git_commit: "e0599dcac5298bd79e70f1880dbb743f36d0e769"
+  git_commit: "2bc3ef1938dbca8c83282182e37f6578febfbc08"
   config: "configs/table_2_1.yaml"

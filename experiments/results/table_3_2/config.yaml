@@ -1,7 +1,7 @@
-experiment: vision_consensus_timing
-description: "Consensus run time vs cameras (thesis table 3.2)"
+experiment: vision_consensus_support
+description: "What one consensus call keeps vs cameras (thesis table 3.2's frames)"
 seed: 32
-trials: 20
+trials: 2000
 sweep:
   consensus: [alg7, robust]
   cameras: [4, 8, 15, 30, 50]
@@ -9,7 +9,6 @@ params:
   detection_outlier_prob: 0.1
   pixel_noise_px: 1.3
   epsilon_px: 4.0
-  repeats: 200
   workspace_m:
     min: [-0.7, -1.8, 0.85]
     max: [0.7, -0.9, 1.5]
@@ -19,7 +18,7 @@ params:
   rig:
     source: world
 reference:
-  source: "Thesis table 3.2 (sequential C++ Algorithm 7)"
+  source: "Thesis table 3.2 (sequential C++ Algorithm 7); ours: build/bin/vision_bench"
   rows:
     - consensus: alg7
       cameras: 4
@@ -37,13 +36,13 @@ reference:
       cameras: 50
       run_time_ms: 11.46
 plots:
-  - file: run_time.png
+  - file: outliers_kept.png
     x: cameras
-    y: run_time_ms
+    y: outliers_kept
     series: [consensus]
     logx: true
-    logy: true
-    title: "Consensus run time per frame (ms)"
+    reference: false
+    title: "Outlier reports among the consensus's supporters per frame"
 provenance:
-  git_commit: "3d0257953983354188e234e466e3f89ff805ed70"
+  git_commit: "2bc3ef1938dbca8c83282182e37f6578febfbc08"
   config: "configs/table_3_2.yaml"

@@ -311,6 +311,38 @@ TEST(ResultsDocsTest, HeadlineRowsTakeOursFromTheReportAndTheThesisFromTheConfig
   }
 }
 
+TEST(ResultsDocsTest, HeadlineBenchRowsTakeTheMedianCpuTimeInMilliseconds) {
+  TempDir dir;
+  const std::string root = makeRoot(dir, /*record=*/false);
+  writeFileAtomically(dir / "experiments/results/bench/x_bench.json", kBench);
+  writeText(dir / "experiments/results/headline.yaml",
+            "rows:\n"
+            "  - {artefact: \"A at 35\", bench: x_bench, benchmark: BM_A/35, config: configs/cov.yaml,\n"
+            "     row: {distribution: normal, samples: 5}, column: covered}\n"
+            "  - {artefact: \"Not recorded\", bench: y_bench, benchmark: BM_A, config: configs/cov.yaml,\n"
+            "     row: {distribution: normal, samples: 5}, column: covered}\n");
+  const std::vector<std::string> rows =
+      lines(renderDocsBlock(root, "README.md", "headline", "README.md:1:1"));
+  ASSERT_EQ(rows.size(), 4u);
+  // CPU times {1, 2, 3, 4, 100} us: median 3 us = 0.003 ms, range 0.001 to 0.1 ms.
+  EXPECT_EQ(rows[2],
+            "| A at 35 | 0.95 | 0.003 CPU, range [0.001, 0.1] | "
+            "[x_bench](experiments/results/bench/x_bench.json) |");
+  EXPECT_EQ(rows[3], "| Not recorded | 0.95 | not recorded yet | — |");
+  writeText(dir / "experiments/results/headline.yaml",
+            "rows:\n  - {artefact: a, bench: x_bench, benchmark: BM_C, config: configs/cov.yaml,\n"
+            "     row: {}, column: covered}\n");
+  try {
+    renderDocsBlock(root, "README.md", "headline", "README.md:1:1");
+    FAIL() << "a benchmark missing from the file is an error";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find(
+                  "benchmark: experiments/results/bench/x_bench.json has no benchmark \"BM_C\""),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 // The repository's docs match its committed results: a result table typed or edited by hand, or
 // a result folder changed without `ttlab docs`, fails here.
 TEST(ResultsDocsTest, RepositoryDocsAreUpToDate) {

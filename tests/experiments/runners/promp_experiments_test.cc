@@ -1,5 +1,6 @@
 // Tests for experiments/runners/promp_experiments.cc: the thesis chapter 2 runners through their configs,
 // with reduced trials and sweeps.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -23,17 +24,32 @@ RunSummary runConfig(const std::string& name, const testing::TempDir& dir,
   return runExperimentConfig(options);
 }
 
-TEST(PrompExperimentsTest, LatencyRunnerTimesBothOperators) {
+TEST(PrompExperimentsTest, ConditioningReproducesTheJointStateAndApproachesTheTarget) {
   testing::TempDir dir;
-  const RunSummary s = runConfig("table_2_1.yaml", dir, {"trials=20", "sweep.kd=[35, 140]"});
+  const RunSummary s = runConfig("table_2_1.yaml", dir, {"trials=20", "sweep.kd=[35, 350]"});
   ASSERT_EQ(s.rows.size(), 2u);
   for (const auto& row : s.rows) {
-    // Wall-clock means on a shared machine: only their presence and sign are checked here; the
-    // speed claims rest on build/bin/promp_bench.
-    EXPECT_GT(testing::columnNumber(row, "joint_space_ms"), 0.0);
-    EXPECT_GT(testing::columnNumber(row, "task_space_ms"), 0.0);
+    // Conditioning on a joint state: the conditioned mean is that state but for the pull of the
+    // sensor noise Sigma_y = (1e-3 rad)^2 against a prior spread of ~0.1 rad, a relative 1e-4 of
+    // the 0.05 rad perturbation (measured: 5e-6 rad). A wrong update is off by ~0.05 rad.
+    EXPECT_LT(testing::columnNumber(row, "joint_residual_rad"), 1e-4);
+    // The target is 8 cm from the prior racket mean and known to 1 cm: conditioning must pull the
+    // racket most of the way there (halfway would leave 4 cm).
+    EXPECT_LT(testing::columnNumber(row, "task_residual_m"), 0.04);
     EXPECT_GE(testing::columnNumber(row, "gauss_newton_iterations"), 1.0);
+    EXPECT_EQ(testing::columnNumber(row, "gauss_newton_converged"), 1.0);
   }
+}
+
+TEST(PrompExperimentsTest, TheTimingRunnerIsRefusedNamingItsReplacements) {
+  RunOptions options;
+  options.config_path = std::string(TTLAB_TEST_SOURCE_DIR) + "/configs/table_2_1.yaml";
+  options.overrides = {"experiment=promp_latency"};
+  EXPECT_THAT([&] { resolveConfig(options); },
+              ::testing::ThrowsMessage<ConfigError>(::testing::HasSubstr(
+                  "experiment \"promp_latency\" was replaced: its times are build/bin/promp_bench "
+                  "(BM_ConditionJointSpace, BM_ConditionTaskSpace); use experiment: "
+                  "promp_conditioning_accuracy")));
 }
 
 TEST(PrompExperimentsTest, ConditionNumberFavoursMapWithFewDemonstrations) {

@@ -1,5 +1,5 @@
 // Tests for experiments/runners/vision_experiments.cc: a CI-sized run of configs/table_3_1.yaml checked
-// against the trends of thesis table 3.1, and determinism of both chapter-3 runners.
+// against the trends of thesis table 3.1, and configs/table_3_2.yaml's supporters.
 #include <cmath>
 #include <map>
 #include <string>
@@ -103,29 +103,44 @@ TEST_F(Table31Test, RobustHasFewerGrossErrorsThanAlgorithm7) {
   EXPECT_LT(robust, 0.7 * alg7);
 }
 
-TEST(VisionExperimentsTest, SameSeedSameResults) {
-  for (const char* config : {"table_3_1.yaml", "table_3_2.yaml"}) {
-    std::vector<std::vector<std::string>> runs;
-    for (int jobs : {1, 2}) {
-      testing::TempDir dir;
-      RunOptions options;
-      options.config_path = std::string(TTLAB_TEST_SOURCE_DIR) + "/configs/" + config;
-      options.out_dir = dir.str();
-      options.overrides = {"trials=3", "sweep.cameras=[4, 8]"};
-      if (std::string(config) == "table_3_2.yaml") options.overrides.push_back("params.repeats=5");
-      options.jobs = jobs;
-      options.progress = false;
-      const RunSummary s = runExperimentConfig(options);
-      runs.push_back({testing::slurp(dir / "trials.csv")});
-    }
-    if (std::string(config) == "table_3_1.yaml") {
-      EXPECT_EQ(runs[0], runs[1]) << config;
-    } else {
-      // Timings differ run to run; the shape of the output does not.
-      EXPECT_EQ(std::count(runs[0][0].begin(), runs[0][0].end(), '\n'),
-                std::count(runs[1][0].begin(), runs[1][0].end(), '\n'));
-    }
+// Table 3.2's frames at 10% outliers: an outlier joins the supporters only if its random pixel
+// falls within epsilon (4 px) of the reprojection, about pi 4^2 / (640 x 480) = 1.6e-4 per outlier,
+// and a true report leaves them only beyond 3 sigma of the 1.3 px noise, so both means stay far
+// below 0.05 per frame (one in 20 frames) unless the consensus mixes them up.
+TEST(VisionConsensusSupportTest, SupportersAreTheTrueReports) {
+  testing::TempDir dir;
+  RunOptions options;
+  options.config_path = std::string(TTLAB_TEST_SOURCE_DIR) + "/configs/table_3_2.yaml";
+  options.out_dir = dir.str();
+  options.overrides = {"trials=400", "sweep.cameras=[8, 30]"};
+  options.jobs = 2;
+  options.progress = false;
+  const RunSummary s = runExperimentConfig(options);
+  ASSERT_EQ(s.rows.size(), 4u);
+  for (const ResultRow& row : s.rows) {
+    const std::string cell = testing::columnText(row, "consensus") + "/" +
+                             testing::columnText(row, "cameras");
+    // 10% of 8 or 30 reports are outliers: the frames do contain some, so the checks can fail.
+    EXPECT_GT(testing::columnNumber(row, "outliers"), 0.3) << cell;
+    EXPECT_LT(testing::columnNumber(row, "outliers_kept"), 0.05) << cell;
+    EXPECT_LT(testing::columnNumber(row, "inliers_dropped"), 0.05 * testing::columnNumber(row, "support")) << cell;
+    EXPECT_GT(testing::columnNumber(row, "found"), 0.95) << cell;
   }
+}
+
+TEST(VisionConsensusSupportTest, TheTimingRunnerAndItsRepeatsAreRefusedNamingTheReplacement) {
+  RunOptions options;
+  options.config_path = std::string(TTLAB_TEST_SOURCE_DIR) + "/configs/table_3_2.yaml";
+  options.overrides = {"experiment=vision_consensus_timing"};
+  EXPECT_THAT([&] { resolveConfig(options); },
+              ::testing::ThrowsMessage<ConfigError>(::testing::HasSubstr(
+                  "experiment \"vision_consensus_timing\" was replaced: its times are "
+                  "build/bin/vision_bench (BM_Consensus, BM_ConsensusRobust); use experiment: "
+                  "vision_consensus_support")));
+  options.overrides = {"params.repeats=200"};
+  EXPECT_THAT([&] { resolveConfig(options); },
+              ::testing::ThrowsMessage<ConfigError>(::testing::HasSubstr(
+                  "params.repeats: timing repeats are build/bin/vision_bench's (BM_Consensus)")));
 }
 
 }  // namespace
