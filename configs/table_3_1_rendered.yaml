@@ -1,23 +1,22 @@
-# Thesis table 3.1 through rendered images (`mode: rendered` of vision_consensus): per trial a
+# Thesis table 3.1 through rendered images (vision_consensus_rendered): per trial a
 # ball position uniform in robot A's workspace (arms at home, so the arm may hide the ball), the
 # world's generated ceiling rig of c cameras rendered off-screen (OSMesa, 640x480), the 5x5 unit
 # trained on rendered frames + Algorithm 6 per image, each camera's report replaced by a uniform
 # random pixel with probability p_o, then consensus by alg7 (the thesis) and robust (ours).
 # A cell is a camera count; one rendered frame serves all of `detection_outlier_probs` and both methods
 # (common random numbers), so results.csv has one row per (cameras, consensus, detection_outlier_prob) with
-# the geometric mode's columns (configs/table_3_1.yaml) plus ball_detections / false_detections
+# vision_consensus's columns (configs/table_3_1.yaml) plus ball_detections / false_detections
 # (the detector's own reports per frame, before outliers are injected).
 # Size: rendering is the cost (~280 VGA images/s with the 2 cores free); 2 x 600 frames of 4 and
 # 8 cameras are 7200 images, a few minutes on the shared machine, and give every row 600 trials
 # (a 30% failure rate +- 3.7% at 95%).
-experiment: vision_consensus
+experiment: vision_consensus_rendered
 description: "Consensus triangulation under outliers through rendered images (thesis table 3.1)"
 seed: 32
 trials: 600
 sweep:
   cameras: [4, 8]
 params:
-  mode: rendered
   detection_outlier_probs: [0.01, 0.05, 0.1, 0.25, 0.5]
   epsilon_px: 4.0
   gross_error_cm: 10.0

@@ -36,6 +36,21 @@ ProMP syntheticStrikeProMP(int k, std::uint64_t seed, double spread_rad) {
   return ProMP(basis, kDofs, mu, sigma, 1e-6 * Eigen::MatrixXd::Identity(kDofs, kDofs));
 }
 
+std::vector<Demonstration> sampleDemonstrations(const ProMP& p, int count, int min_samples,
+                                                int max_samples, std::mt19937_64& rng) {
+  std::uniform_int_distribution<int> length(min_samples, max_samples);
+  std::uniform_real_distribution<double> duration(0.4, 0.6);
+  std::vector<Demonstration> demos;
+  for (int n = 0; n < count; ++n) {
+    Demonstration d;
+    const int t_count = length(rng);
+    d.t_s = Eigen::VectorXd::LinSpaced(t_count, 0.0, duration(rng));
+    d.y = p.sampleTrajectory(demonstrationPhase(d.t_s), rng, true);
+    demos.push_back(std::move(d));
+  }
+  return demos;
+}
+
 WamKinematics strikeKinematics() {
   WamKinematicsConfig config;
   config.X_7T.translation() << 0.0, 0.0, 0.3;

@@ -1,11 +1,14 @@
-// Synthetic models shared by the ProMP experiment runners (experiments/runners/promp_experiments.cc) and
-// the latency benchmark (experiments/bench/promp_bench.cc), so both time the same problem.
+// Synthetic models and demonstrations shared by the ProMP experiment runners (experiments/runners/
+// promp_*.cc) and the latency benchmark (experiments/bench/promp_bench.cc), so that the benchmark
+// times the problem the runners check.
 #pragma once
 
 #include <cstdint>
 #include <random>
+#include <vector>
 
 #include "core/promp/promp.h"
+#include "core/promp/promp_learning.h"
 #include "core/kinematics/wam_kinematics.h"
 
 namespace ttlab::experiments {
@@ -19,6 +22,11 @@ Eigen::MatrixXd randomSpd(int n, std::mt19937_64& rng);
 // mid-movement is spread_rad per joint, Sigma_y = (1e-3 rad)^2 I (the thesis's sensor noise).
 // Deterministic in (k, seed). Requires k >= 3.
 ProMP syntheticStrikeProMP(int k, std::uint64_t seed, double spread_rad = 0.15);
+
+// `count` demonstrations sampled from `p` (with its observation noise): durations U(0.4, 0.6) s
+// (thesis figure 2.3), sample counts U(min_samples, max_samples) at a uniform rate.
+std::vector<Demonstration> sampleDemonstrations(const ProMP& p, int count, int min_samples,
+                                                int max_samples, std::mt19937_64& rng);
 
 // The WAM with a racket centre 0.3 m beyond the tool plate along its z axis.
 WamKinematics strikeKinematics();

@@ -55,7 +55,7 @@ const std::vector<TinyRun>& tinyRuns() {
        {"trials=6", "params.frame_stride=20", "sweep.pipeline=[geometric]"},
        true},
       {"vision_consensus", "table_3_1.yaml", {"trials=4", "sweep.cameras=[4, 8]"}},
-      {"vision_consensus", "table_3_1_rendered.yaml",
+      {"vision_consensus_rendered", "table_3_1_rendered.yaml",
        {"trials=2", "sweep.cameras=[4]", "params.train_frames=2"}},
       {"vision_consensus_support", "table_3_2.yaml", {"trials=6", "sweep.cameras=[4, 8]"}},
       {"vision_racket_tracking", "fig_3_4.yaml", {"trials=2", "params.train_frames=2"}},

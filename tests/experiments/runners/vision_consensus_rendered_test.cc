@@ -1,4 +1,4 @@
-// Tests for experiments/runners/vision_experiments.cc, `mode: rendered` of vision_consensus: a CI-sized
+// Tests for experiments/runners/vision_consensus_rendered.cc: a CI-sized
 // run of configs/table_3_1_rendered.yaml (rendered images, a detector trained on rendered frames,
 // Algorithm 6, injected outliers, both consensus methods) end to end, and its strict params.
 #include <cmath>
@@ -87,7 +87,7 @@ TEST(VisionTable31RenderedTest, RunsEndToEndThroughRenderedImages) {
 }
 
 TEST(VisionTable31RenderedTest, RejectsParamsOfTheOtherMode) {
-  // Strict params: a key the rendered mode does not read is an error, and vice versa.
+  // Strict params: a key this runner does not read is an error, and vice versa.
   for (const std::string& bad :
        {std::string("params.pixel_noise_px=1.3"), std::string("params.consensus=alg7"),
         std::string("params.detection_outlier_prob=0.1"), std::string("params.rig={source: world}")}) {
@@ -100,10 +100,10 @@ TEST(VisionTable31RenderedTest, RejectsParamsOfTheOtherMode) {
   geometric.config_path = std::string(TTLAB_TEST_SOURCE_DIR) + "/configs/table_3_1.yaml";
   geometric.overrides = {"params.train_frames=6"};
   EXPECT_THROW(resolveConfig(geometric), ConfigError);
-  RunOptions unknown_mode;
-  unknown_mode.config_path = kConfig;
-  unknown_mode.overrides = {"params.mode=photographed"};
-  EXPECT_THROW(resolveConfig(unknown_mode), ConfigError);
+  RunOptions with_mode;  // the runner has no modes: `mode` is an unknown key
+  with_mode.config_path = kConfig;
+  with_mode.overrides = {"params.mode=rendered"};
+  EXPECT_THROW(resolveConfig(with_mode), ConfigError);
 }
 
 }  // namespace

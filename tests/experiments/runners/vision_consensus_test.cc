@@ -1,5 +1,5 @@
-// Tests for experiments/runners/vision_experiments.cc: a CI-sized run of configs/table_3_1.yaml checked
-// against the trends of thesis table 3.1, and configs/table_3_2.yaml's supporters.
+// Tests for experiments/runners/vision_consensus.cc: a CI-sized run of configs/table_3_1.yaml checked
+// against the trends of thesis table 3.1, and the refused old keys.
 #include <cmath>
 #include <map>
 #include <string>
@@ -103,94 +103,28 @@ TEST_F(Table31Test, RobustHasFewerGrossErrorsThanAlgorithm7) {
   EXPECT_LT(robust, 0.7 * alg7);
 }
 
-// Table 3.2's frames at 10% outliers: an outlier joins the supporters only if its random pixel
-// falls within epsilon (4 px) of the reprojection, about pi 4^2 / (640 x 480) = 1.6e-4 per outlier,
-// and a true report leaves them only beyond 3 sigma of the 1.3 px noise, so both means stay far
-// below 0.05 per frame (one in 20 frames) unless the consensus mixes them up.
-TEST(VisionConsensusSupportTest, SupportersAreTheTrueReports) {
-  testing::TempDir dir;
-  RunOptions options;
-  options.config_path = std::string(TTLAB_TEST_SOURCE_DIR) + "/configs/table_3_2.yaml";
-  options.out_dir = dir.str();
-  options.overrides = {"trials=400", "sweep.cameras=[8, 30]"};
-  options.jobs = 2;
-  options.progress = false;
-  const RunSummary s = runExperimentConfig(options);
-  ASSERT_EQ(s.rows.size(), 4u);
-  for (const ResultRow& row : s.rows) {
-    const std::string cell = testing::columnText(row, "consensus") + "/" +
-                             testing::columnText(row, "cameras");
-    // 10% of 8 or 30 reports are outliers: the frames do contain some, so the checks can fail.
-    EXPECT_GT(testing::columnNumber(row, "outliers"), 0.3) << cell;
-    EXPECT_LT(testing::columnNumber(row, "outliers_kept"), 0.05) << cell;
-    EXPECT_LT(testing::columnNumber(row, "inliers_dropped"), 0.05 * testing::columnNumber(row, "support")) << cell;
-    EXPECT_GT(testing::columnNumber(row, "found"), 0.95) << cell;
-  }
-}
-
-TEST(VisionConsensusSupportTest, TheTimingRunnerAndItsRepeatsAreRefusedNamingTheReplacement) {
-  RunOptions options;
-  options.config_path = std::string(TTLAB_TEST_SOURCE_DIR) + "/configs/table_3_2.yaml";
-  options.overrides = {"experiment=vision_consensus_timing"};
-  EXPECT_THAT([&] { resolveConfig(options); },
-              ::testing::ThrowsMessage<ConfigError>(::testing::HasSubstr(
-                  "experiment \"vision_consensus_timing\" was replaced: its times are "
-                  "build/bin/vision_bench (BM_Consensus, BM_ConsensusRobust); use experiment: "
-                  "vision_consensus_support")));
-  options.overrides = {"params.repeats=200"};
-  EXPECT_THAT([&] { resolveConfig(options); },
-              ::testing::ThrowsMessage<ConfigError>(::testing::HasSubstr(
-                  "params.repeats: timing repeats are build/bin/vision_bench's (BM_Consensus)")));
-}
-
-}  // namespace
-}  // namespace ttlab::experiments
-
-namespace ttlab::experiments {
-namespace {
-
-// configs/fig_3_4.yaml at CI size: rendered frames, a classifier trained on 6 rendered frames.
-TEST(VisionRacketTrackingTest, TracksTheBallOnTheRacketThroughRenderedImages) {
-  testing::TempDir dir;
-  RunOptions options;
-  options.config_path = std::string(TTLAB_TEST_SOURCE_DIR) + "/configs/fig_3_4.yaml";
-  options.out_dir = dir.str();
-  options.overrides = {"trials=6", "params.train_frames=6"};
-  options.jobs = 1;
-  options.progress = false;
-  const RunSummary s = runExperimentConfig(options);
-  std::map<std::string, double> total_fraction;
-  int summaries = 0;
-  for (const ResultRow& row : s.rows) {
-    const std::string method = testing::columnText(row, "method");
-    if (std::isnan(testing::columnNumber(row, "bin_lo_cm"))) {
-      ++summaries;
-      if (method != "rtblob") {
-        // Ours on clean rendered frames: every frame found, each within a ball diameter (4 cm).
-        EXPECT_EQ(testing::columnNumber(row, "failure_rate"), 0.0) << method;
-        EXPECT_LT(testing::columnNumber(row, "error_max_cm"), 4.0) << method;
-      }
-    } else {
-      total_fraction[method] += testing::columnNumber(row, "fraction");
-    }
-  }
-  EXPECT_EQ(summaries, 3);
-  // Histogram fractions of reported positions sum to one (float rounding only).
-  for (const auto& [method, f] : total_fraction) EXPECT_NEAR(f, 1.0, 1e-9) << method;
-}
-
 TEST(VisionConsensusTest, RenamedKeysAreRefusedWithTheirNewNames) {
   for (const auto& [old_key, new_key] :
        std::vector<std::pair<std::string, std::string>>{{"noise_px", "pixel_noise_px"},
                                                         {"outlier_prob", "detection_outlier_prob"},
                                                         {"method", "consensus"}}) {
     RunOptions options;
-    options.config_path = std::string(TTLAB_TEST_SOURCE_DIR) + "/configs/table_3_2.yaml";
+    options.config_path = std::string(TTLAB_TEST_SOURCE_DIR) + "/configs/table_3_1.yaml";
     options.overrides = {"params." + old_key + "=1"};
     EXPECT_THAT([&] { resolveConfig(options); },
                 ::testing::ThrowsMessage<ConfigError>(::testing::HasSubstr(
                     "params." + old_key + ": " + old_key + " was renamed: use " + new_key)));
   }
+}
+
+TEST(VisionConsensusTest, RenderedModeIsRefusedNamingItsRunner) {
+  RunOptions options;
+  options.config_path = std::string(TTLAB_TEST_SOURCE_DIR) + "/configs/table_3_1.yaml";
+  options.overrides = {"params.mode=rendered"};
+  EXPECT_THAT([&] { resolveConfig(options); },
+              ::testing::ThrowsMessage<ConfigError>(::testing::HasSubstr(
+                  "params.mode: mode: rendered is its own runner now: use experiment: "
+                  "vision_consensus_rendered")));
 }
 
 }  // namespace

@@ -1,0 +1,99 @@
+// `vision_consensus_support` (configs/table_3_2.yaml): thesis table 3.2's frames (10% outliers,
+// 1.3 px noise, one per trial) and what one consensus call keeps of them: its supporters against
+// the reports that are the ball. The table's run times are build/bin/vision_bench's
+// (BM_Consensus, BM_ConsensusRobust): clock readings differ from run to run, so they stay out of
+// the results, which are byte-identical for a config and seed.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "experiments/harness/experiment.h"
+#include "experiments/harness/renamed_keys.h"
+#include "experiments/lab/consensus_config.h"
+#include "vision/camera.h"
+#include "vision/consensus.h"
+#include "vision/detection_sim.h"
+
+namespace ttlab::experiments {
+namespace {
+
+using vision::CameraRig;
+
+class ConsensusSupport final : public Experiment {
+ public:
+  explicit ConsensusSupport(const Params& p)
+      : rig_spec_(p, static_cast<int>(p.integer("cameras", 4, 2, 1000))) {
+    refuseRenamedKeys(p, kRenamedVisionKeys);
+    if (p.has("repeats")) {
+      p.fail("repeats", "timing repeats are build/bin/vision_bench's (BM_Consensus); one trial is "
+                        "one frame");
+    }
+    options_ = readConsensusOptions(p);
+    options_.method = vision::parseConsensusMethod(p.choice("consensus", {"alg7", "robust"}));
+    sim_.noise_px = p.number("pixel_noise_px", 1.3, 0.0);
+    sim_.outlier_prob = p.number("detection_outlier_prob", 0.1, 0.0, 1.0);
+    workspace_W_ = readBox(p, "workspace_m", kRobotWorkspace_W);
+  }
+
+  std::vector<MetricSpec> metrics() const override {
+    return {{"found", MetricSpec::Kind::kRate},
+            {"support", MetricSpec::Kind::kMean},
+            {"outliers", MetricSpec::Kind::kMean},
+            {"outliers_kept", MetricSpec::Kind::kMean},
+            {"inliers_dropped", MetricSpec::Kind::kMean}};
+  }
+
+  void prepare(std::mt19937_64&) override {
+    rig_ = rig_spec_.build();
+    model_ = std::make_unique<vision::ConsensusModel>(rig_);
+  }
+
+  // outliers: the frame's random-pixel reports; outliers_kept: those among the supporters;
+  // inliers_dropped: reports of the ball that are not supporters (all of them when nothing is
+  // found).
+  TrialRecord runTrial(std::int64_t, std::mt19937_64& rng) const override {
+    thread_local vision::ConsensusWorkspace workspace;
+    thread_local vision::ConsensusResult result;
+    thread_local vision::SimulatedDetections detections;
+    vision::simulateDetections(rig_, vision::uniformInBox(workspace_W_, rng), sim_, rng,
+                               &detections);
+    vision::consensusTriangulate(*model_, detections.observations, options_, &workspace, &result);
+    const int observations = static_cast<int>(detections.observations.size());
+    int outliers_kept = 0, inliers_kept = 0;
+    if (result.found) {
+      for (int i : result.inliers) {
+        outliers_kept += !detections.is_inlier[i];
+        inliers_kept += detections.is_inlier[i];
+      }
+    }
+    return {result.found ? 1.0 : 0.0, static_cast<double>(result.found ? result.support : 0),
+            static_cast<double>(observations - detections.inliers),
+            static_cast<double>(outliers_kept),
+            static_cast<double>(detections.inliers - inliers_kept)};
+  }
+
+ private:
+  RigSpec rig_spec_;
+  vision::ConsensusOptions options_;
+  vision::DetectionSimOptions sim_;
+  Eigen::AlignedBox3d workspace_W_;
+  CameraRig rig_;
+  std::unique_ptr<vision::ConsensusModel> model_;
+};
+
+TTLAB_REGISTER_EXPERIMENT(
+    "vision_consensus_support",
+    "Table 3.2's frames: what one consensus call keeps, supporters vs true detections, vs cameras",
+    [](const Params& p) { return std::make_unique<ConsensusSupport>(p); });
+// The timing runner of table 3.2 is refused with what replaced it.
+static const bool kTimingReplaced = ExperimentRegistry::instance().add(
+    {"vision_consensus_timing", "replaced: vision_consensus_support and build/bin/vision_bench",
+     [](const Params& p) -> std::unique_ptr<Experiment> {
+       p.fail("", "experiment \"vision_consensus_timing\" was replaced: its times are "
+                  "build/bin/vision_bench (BM_Consensus, BM_ConsensusRobust); use experiment: "
+                  "vision_consensus_support for its results");
+     },
+     "vision_consensus_support"});
+
+}  // namespace
+}  // namespace ttlab::experiments
