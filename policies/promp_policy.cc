@@ -144,15 +144,11 @@ const HitPlan& ProMPPolicy::replan(double now_s, std::span<const BallObservation
   return plan_;
 }
 
-void ProMPPolicy::plan(double now_s, double t0_min_s, std::span<const BallObservation> observations,
-                       const RobotState& robot, HitPlan& out, ProMP& conditioned) {
-  HitPlan plan;
-  plan.planned_at_s = now_s;
-  for (const BallObservation& o : observations) plan.observations += o.valid();
-  const ProMP& promp = model_->promp();
+// Line 6: the ball distribution from now over every time a movement could cover, into ball_.
+bool ProMPPolicy::forecastBall(double now_s, double t0_min_s,
+                               std::span<const BallObservation> observations) {
   const double max_duration =
       *std::max_element(config_.durations_s.begin(), config_.durations_s.end());
-  // Line 6: the ball distribution from now over every time a movement could cover.
   ForecastGrid grid;
   grid.t0_s = now_s;
   grid.dt_s = config_.forecast_dt_s;
@@ -164,8 +160,7 @@ void ProMPPolicy::plan(double now_s, double t0_min_s, std::span<const BallObserv
     forecast = forecaster_->forecast(observations, grid, config_.forecast_samples, rng_);
   } catch (const std::invalid_argument&) {
     // Unusable input for this model (e.g. too few valid observations yet): no plan this cycle.
-    out = plan;
-    return;
+    return false;
   }
   const int steps = forecast.numSteps();
   ball_.t_s.resize(steps);
@@ -177,14 +172,14 @@ void ProMPPolicy::plan(double now_s, double t0_min_s, std::span<const BallObserv
     ball_.cov_W[k] =
         forecast.cov_WBall_m2[k] + config_.ball_cov_floor_m2 * Eigen::Matrix3d::Identity();
   }
-  if (steps < 2) {
-    out = plan;
-    return;
-  }
-  // Line 7: t0 (and T) maximising the hitting likelihood, searched from now on.
-  // Coarse grid over every duration, then a fine grid around the coarse optimum with its duration:
-  // log H is smooth in t0 on the scale of the coarse step (the ball moves ~7 cm in 20 ms while the
-  // racket distribution is a few cm wide), at a tenth of the cost of the fine grid everywhere.
+  return steps >= 2;
+}
+
+// Line 7: t0 (and T) maximising the hitting likelihood, searched from t0_min_s on.
+// Coarse grid over every duration, then a fine grid around the coarse optimum with its duration:
+// log H is smooth in t0 on the scale of the coarse step (the ball moves ~7 cm in 20 ms while the
+// racket distribution is a few cm wide), at a tenth of the cost of the fine grid everywhere.
+HitTimeResult ProMPPolicy::searchHitTime(double t0_min_s) {
   search_.durations_s = config_.durations_s;
   search_.t0_min_s = t0_min_s;
   search_.t0_max_s = t0_min_s + config_.t0_horizon_s;
@@ -200,6 +195,36 @@ void ProMPPolicy::plan(double now_s, double t0_min_s, std::span<const BallObserv
   HitTimeResult best =
       maximiseHittingLikelihood(model_->racketTable(), ball_, search_, config_.hitting);
   if (!(best.log_likelihood >= coarse.log_likelihood)) best = coarse;
+  return best;
+}
+
+// The most likely hitting phase of plan's t0 and T: the largest term of eq. 2.16's integrand.
+void ProMPPolicy::mostLikelyHit(HitPlan* plan) const {
+  const RacketPhaseTable& table = model_->racketTable();
+  double best_term = kMinusInf;
+  TaskSpaceGaussian ball_at;
+  for (std::size_t i = 0; i < table.z.size(); ++i) {
+    if (!ballAt(ball_, plan->t0_s + table.z[i] * plan->duration_s, &ball_at)) continue;
+    const double term = logHitDensity(ball_at, table.racket[i]) + logPrior(table.z[i], config_.hitting);
+    if (term > best_term) {
+      best_term = term;
+      plan->z_hit = table.z[i];
+      plan->ball_at_hit = ball_at;
+    }
+  }
+  plan->t_hit_s = plan->t0_s + plan->z_hit * plan->duration_s;
+}
+
+void ProMPPolicy::plan(double now_s, double t0_min_s, std::span<const BallObservation> observations,
+                       const RobotState& robot, HitPlan& out, ProMP& conditioned) {
+  HitPlan plan;
+  plan.planned_at_s = now_s;
+  for (const BallObservation& o : observations) plan.observations += o.valid();
+  if (!forecastBall(now_s, t0_min_s, observations)) {
+    out = plan;
+    return;
+  }
+  const HitTimeResult best = searchHitTime(t0_min_s);
   plan.t0_s = best.t0_s;
   plan.duration_s = best.duration_s;
   plan.log_likelihood = best.log_likelihood;
@@ -208,26 +233,13 @@ void ProMPPolicy::plan(double now_s, double t0_min_s, std::span<const BallObserv
     return;
   }
   plan.valid = true;
-  // The most likely hitting phase: the largest term of eq. 2.16's integrand.
-  const RacketPhaseTable& table = model_->racketTable();
-  double best_term = kMinusInf;
-  TaskSpaceGaussian ball_at;
-  for (std::size_t i = 0; i < table.z.size(); ++i) {
-    if (!ballAt(ball_, best.t0_s + table.z[i] * best.duration_s, &ball_at)) continue;
-    const double term = logHitDensity(ball_at, table.racket[i]) + logPrior(table.z[i], config_.hitting);
-    if (term > best_term) {
-      best_term = term;
-      plan.z_hit = table.z[i];
-      plan.ball_at_hit = ball_at;
-    }
-  }
-  plan.t_hit_s = plan.t0_s + plan.z_hit * plan.duration_s;
+  mostLikelyHit(&plan);
   // Line 8: condition the racket on the ball at the hitting phase (Algorithm 3), after pinning
   // the start to the robot's present state (see the header).
   const double T = plan.duration_s;
   const double z_start = std::clamp((now_s - plan.t0_s) / T, 0.0, 1.0);
-  promp.conditionJoint(z_start, Derivative::kPosition, T, robot.q_rad, task_ws_.joint,
-                       conditioned);
+  model_->promp().conditionJoint(z_start, Derivative::kPosition, T, robot.q_rad, task_ws_.joint,
+                                 conditioned);
   const LaplaceInfo info = conditionTaskSpace(conditioned, model_->kinematics(), plan.z_hit,
                                               plan.ball_at_hit.mean, plan.ball_at_hit.cov,
                                               task_ws_, conditioned);

@@ -151,6 +151,11 @@ class ProMPPolicy final : public Policy {
   // Lines 6-8 with t0 searched from t0_min_s >= now_s, into `out` and `conditioned`.
   void plan(double now_s, double t0_min_s, std::span<const BallObservation> observations,
             const RobotState& robot, HitPlan& out, ProMP& conditioned);
+  // The steps of plan(): line 6 into ball_ (false: no usable forecast), line 7's t0 and T, and
+  // the hitting phase z_hit, t_hit_s and ball_at_hit of a plan with t0_s and duration_s.
+  bool forecastBall(double now_s, double t0_min_s, std::span<const BallObservation> observations);
+  HitTimeResult searchHitTime(double t0_min_s);
+  void mostLikelyHit(HitPlan* plan) const;
   // Starts a planning cycle now; its plan takes effect after planning_time_s.
   void startPlanning(double now_s, const RobotState& robot);
   // Puts a finished cycle's plan in force; true if one did.

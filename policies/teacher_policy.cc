@@ -42,6 +42,21 @@ void tangentBasis(const Eigen::Vector3d& n, Eigen::Vector3d* e1, Eigen::Vector3d
   *e2 = n.cross(*e1);
 }
 
+// Forward differences of the residual `f` (r = f(x)) with step h; nullopt where f is undefined.
+template <class Residual>
+std::optional<Eigen::Matrix3d> forwardJacobian(const Residual& f, const Eigen::Vector3d& x,
+                                               const Eigen::Vector3d& r, double h) {
+  Eigen::Matrix3d jac;
+  for (int i = 0; i < 3; ++i) {
+    Eigen::Vector3d xp = x;
+    xp(i) += h;
+    const std::optional<Eigen::Vector3d> rp = f(xp);
+    if (!rp) return std::nullopt;
+    jac.col(i) = (*rp - r) / h;
+  }
+  return jac;
+}
+
 }  // namespace
 
 std::optional<RacketSolution> solveRacket(const BallState& before, const Eigen::Vector3d& target_W,
@@ -91,19 +106,10 @@ std::optional<RacketSolution> solveRacket(const BallState& before, const Eigen::
   const double h = 1e-5;
   for (int it = 0; it < options.max_iterations && r->head<2>().norm() > options.tolerance_m;
        ++it) {
-    Eigen::Matrix3d jac;
-    bool ok = true;
-    for (int i = 0; i < 3 && ok; ++i) {
-      Eigen::Vector3d xp = x;
-      xp(i) += h;
-      const std::optional<Eigen::Vector3d> rp = evaluate(xp, nullptr);
-      if (!rp) {
-        ok = false;
-        break;
-      }
-      jac.col(i) = (*rp - *r) / h;
-    }
-    if (!ok) return std::nullopt;
+    const std::optional<Eigen::Matrix3d> jacobian =
+        forwardJacobian([&](const Eigen::Vector3d& xp) { return evaluate(xp, nullptr); }, x, *r, h);
+    if (!jacobian) return std::nullopt;
+    const Eigen::Matrix3d& jac = *jacobian;
     // Damped Gauss-Newton step with backtracking: the landing map is smooth but the net and the
     // table edge make it locally undefined.
     const double lambda = 1e-6;

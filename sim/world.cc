@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <optional>
 #include <stdexcept>
 
 #include "core/check.h"
@@ -33,15 +34,9 @@ Eigen::Matrix3d ballRotation(const mjtNum* quat) {
   return Eigen::Quaterniond(quat[0], quat[1], quat[2], quat[3]).normalized().toRotationMatrix();
 }
 
-}  // namespace
-
-World::World(const WorldConfig& config) : config_(config) {
+// The scene with the config's cameras.xml (if any) in a virtual file system beside it.
+mjModel* loadScene(const WorldConfig& config) {
   constexpr const char* kWhere = "World";
-  TTLAB_CHECK(config.timestep_s > 0.0 && config.timestep_s <= 0.005, kWhere, "timestep_s is ",
-              config.timestep_s, ", expected in (0, 0.005]");
-  TTLAB_CHECK(config.max_relative_speed_mps > 0.0, kWhere, "max_relative_speed_mps is ",
-              config.max_relative_speed_mps, ", expected > 0");
-  config.ball.validate(kWhere);
   const std::string scene = config.models_dir + "/scene.xml";
   std::unique_ptr<mjVFS, VfsDeleter> vfs;
   if (!config.cameras_mjcf.empty()) {
@@ -54,8 +49,21 @@ World::World(const WorldConfig& config) : config_(config) {
     std::memcpy(vfs->filedata[index], config.cameras_mjcf.data(), config.cameras_mjcf.size());
   }
   char error[1024] = "";
-  model_ = mj_loadXML(scene.c_str(), vfs.get(), error, sizeof(error));
-  if (!model_) throw std::runtime_error("World: cannot load " + scene + ": " + error);
+  mjModel* model = mj_loadXML(scene.c_str(), vfs.get(), error, sizeof(error));
+  if (!model) throw std::runtime_error("World: cannot load " + scene + ": " + error);
+  return model;
+}
+
+}  // namespace
+
+World::World(const WorldConfig& config) : config_(config) {
+  constexpr const char* kWhere = "World";
+  TTLAB_CHECK(config.timestep_s > 0.0 && config.timestep_s <= 0.005, kWhere, "timestep_s is ",
+              config.timestep_s, ", expected in (0, 0.005]");
+  TTLAB_CHECK(config.max_relative_speed_mps > 0.0, kWhere, "max_relative_speed_mps is ",
+              config.max_relative_speed_mps, ", expected > 0");
+  config.ball.validate(kWhere);
+  model_ = loadScene(config);
   data_ = mj_makeData(model_);
 
   model_->opt.timestep = config.timestep_s;
@@ -85,38 +93,40 @@ World::World(const WorldConfig& config) : config_(config) {
   model_->geom_margin[ball_geom_] = margin;
   model_->geom_gap[ball_geom_] = margin;
 
-  for (int a = 0; a < 2; ++a) {
-    const std::string p = kArmPrefix[a];
-    ArmIds& ids = arms_[a];
-    for (int j = 0; j < kArmDofs; ++j) {
-      const std::string n = std::to_string(j + 1);
-      ids.joint[j] = id(mjOBJ_JOINT, p + "j" + n);
-      ids.qpos_adr[j] = model_->jnt_qposadr[ids.joint[j]];
-      ids.dof_adr[j] = model_->jnt_dofadr[ids.joint[j]];
-      ids.actuator[j] = id(mjOBJ_ACTUATOR, p + "m" + n);
-      ids.q_min_rad[j] = model_->jnt_range[2 * ids.joint[j]];
-      ids.q_max_rad[j] = model_->jnt_range[2 * ids.joint[j] + 1];
-      ids.torque_limit_nm[j] = model_->actuator_ctrlrange[2 * ids.actuator[j] + 1];
-    }
-    ids.base_body = id(mjOBJ_BODY, p + "base");
-    ids.racket_body = id(mjOBJ_BODY, p + "racket");
-    ids.racket_face_geom = id(mjOBJ_GEOM, p + "racket_face");
-    ids.racket_site = id(mjOBJ_SITE, p + "racket_center");
-    ids.flange_site = id(mjOBJ_SITE, p + "flange");
-    // Every colliding geom on a body below the base.
-    for (int g = 0; g < model_->ngeom; ++g) {
-      if (model_->geom_contype[g] == 0 && model_->geom_conaffinity[g] == 0) continue;
-      for (int b = model_->geom_bodyid[g]; b > 0; b = model_->body_parentid[b]) {
-        if (b == ids.base_body) {
-          ids.collision_geoms.push_back(g);
-          break;
-        }
-      }
-    }
-  }
+  for (int a = 0; a < 2; ++a) arms_[a] = findArm(kArmPrefix[a]);
   step_events_.reserve(4);
   resetHome();
   table_height_m_ = data_->geom_xpos[3 * table_geom_ + 2] + model_->geom_size[3 * table_geom_ + 2];
+}
+
+ArmIds World::findArm(const std::string& p) const {
+  ArmIds ids;
+  for (int j = 0; j < kArmDofs; ++j) {
+    const std::string n = std::to_string(j + 1);
+    ids.joint[j] = id(mjOBJ_JOINT, p + "j" + n);
+    ids.qpos_adr[j] = model_->jnt_qposadr[ids.joint[j]];
+    ids.dof_adr[j] = model_->jnt_dofadr[ids.joint[j]];
+    ids.actuator[j] = id(mjOBJ_ACTUATOR, p + "m" + n);
+    ids.q_min_rad[j] = model_->jnt_range[2 * ids.joint[j]];
+    ids.q_max_rad[j] = model_->jnt_range[2 * ids.joint[j] + 1];
+    ids.torque_limit_nm[j] = model_->actuator_ctrlrange[2 * ids.actuator[j] + 1];
+  }
+  ids.base_body = id(mjOBJ_BODY, p + "base");
+  ids.racket_body = id(mjOBJ_BODY, p + "racket");
+  ids.racket_face_geom = id(mjOBJ_GEOM, p + "racket_face");
+  ids.racket_site = id(mjOBJ_SITE, p + "racket_center");
+  ids.flange_site = id(mjOBJ_SITE, p + "flange");
+  // Every colliding geom on a body below the base.
+  for (int g = 0; g < model_->ngeom; ++g) {
+    if (model_->geom_contype[g] == 0 && model_->geom_conaffinity[g] == 0) continue;
+    for (int b = model_->geom_bodyid[g]; b > 0; b = model_->body_parentid[b]) {
+      if (b == ids.base_body) {
+        ids.collision_geoms.push_back(g);
+        break;
+      }
+    }
+  }
+  return ids;
 }
 
 World::~World() {
@@ -252,110 +262,117 @@ void World::step() {
   const BallState s0 = ball();
   step_start_ball_ = s0;
   step_start_time_ = d->time;
-  const double dt = m->opt.timestep;
   mjtNum* xfrc = d->xfrc_applied + 6 * ball_body_;
   const Eigen::Vector3d f = ball_.mass_kg * (dragAcceleration(ball_, s0.v_W) +
                                              liftAcceleration(ball_, s0.v_W, s0.w_W));
   for (int i = 0; i < 3; ++i) xfrc[i] = f[i];
-
-  // Earliest impact within this step among the ball's contacts with impulse surfaces.
-  bool have_impact = false;
-  double tau_impact = 0.0;
-  ContactEvent event;
-  Eigen::Vector3d u_impact = Eigen::Vector3d::Zero();
-  if (config_.impulse_contacts) {
-    const Eigen::Vector3d a0 = flightAcceleration(ball_, s0.v_W, s0.w_W);
-    for (int c = 0; c < d->ncon; ++c) {
-      const mjContact& con = d->contact[c];
-      int other = -1;
-      double sign = 1.0;  // frame normal points from geom1 to geom2
-      if (con.geom2 == ball_geom_) {
-        other = con.geom1;
-      } else if (con.geom1 == ball_geom_) {
-        other = con.geom2;
-        sign = -1.0;
-      } else {
-        continue;
-      }
-      Surface surface;
-      int arm_index = -1;
-      if (other == table_geom_) {
-        surface = Surface::kTable;
-      } else if (other == net_geom_) {
-        surface = Surface::kNet;
-      } else if (other == arms_[0].racket_face_geom) {
-        surface = Surface::kRacket;
-        arm_index = 0;
-      } else if (other == arms_[1].racket_face_geom) {
-        surface = Surface::kRacket;
-        arm_index = 1;
-      } else {
-        continue;
-      }
-      const Eigen::Vector3d n_W = sign * Eigen::Vector3d(con.frame[0], con.frame[1], con.frame[2]);
-      // Velocity of the surface material at the contact point.
-      mjtNum vel[6];
-      mj_objectVelocity(m, d, mjOBJ_GEOM, other, vel, 0);
-      const Eigen::Vector3d p_surface = s0.p_W - (ball_.radius_m + con.dist) * n_W;
-      const Eigen::Vector3d p_geom(d->geom_xpos[3 * other], d->geom_xpos[3 * other + 1],
-                                   d->geom_xpos[3 * other + 2]);
-      const Eigen::Vector3d w_geom(vel[0], vel[1], vel[2]);
-      const Eigen::Vector3d v_geom(vel[3], vel[4], vel[5]);
-      Eigen::Vector3d u = v_geom + w_geom.cross(p_surface - p_geom);
-      const double v_n = (s0.v_W - u).dot(n_W);
-      if (v_n > -config_.min_impact_speed_mps) continue;
-      // Gap over the step: dist + v_n t + a_n t^2 / 2 (the surface's own acceleration over one
-      // step is negligible next to the ball's). Its first root, in the form that stays exact as
-      // a_n -> 0: t = 2 dist / (-v_n + sqrt(v_n^2 - 2 a_n dist)).
-      const double a_n = a0.dot(n_W);
-      double tau = 0.0;
-      if (con.dist > 0.0) {
-        const double disc = v_n * v_n - 2.0 * a_n * con.dist;
-        if (disc < 0.0) continue;  // decelerated away before touching
-        tau = 2.0 * con.dist / (-v_n + std::sqrt(disc));
-      }
-      if (tau > dt) continue;
-      if (have_impact && tau >= tau_impact) continue;
-      // The material point the ball meets at tau was at x - u tau at the step's start; its
-      // velocity there (a spinning racket's point velocities differ across the blade).
-      const Eigen::Vector3d p_meet = s0.p_W + s0.v_W * tau + 0.5 * a0 * tau * tau - ball_.radius_m * n_W;
-      u = v_geom + w_geom.cross(p_meet - u * tau - p_geom);
-      have_impact = true;
-      tau_impact = tau;
-      event.surface = surface;
-      event.arm = arm_index;
-      event.n_W = n_W;
-      event.approach_speed_mps = -v_n;
-      u_impact = u;
-    }
-  }
-
+  const std::optional<Impact> impact =
+      config_.impulse_contacts ? earliestImpact(s0) : std::nullopt;
   mj_step2(m, d);
+  if (impact) applyImpact(*impact, s0);
+}
 
-  if (have_impact) {
-    const double tau = tau_impact;
-    const Eigen::Vector3d a0 = flightAcceleration(ball_, s0.v_W, s0.w_W);
-    BallState at = s0;
-    at.p_W = s0.p_W + s0.v_W * tau + 0.5 * a0 * tau * tau;
-    at.v_W = s0.v_W + a0 * tau;
-    const SurfaceParams& params = event.surface == Surface::kTable ? config_.table
-                                  : event.surface == Surface::kNet ? config_.net
-                                                                    : config_.racket;
-    const BounceResult result = bounce(ball_, params, at, event.n_W, u_impact);
-    const BallState& out = result.state;
-    const double rest = dt - tau;
-    const Eigen::Vector3d a1 = flightAcceleration(ball_, out.v_W, out.w_W);
-    BallState end = out;
-    end.p_W = out.p_W + out.v_W * rest + 0.5 * a1 * rest * rest;
-    end.v_W = out.v_W + a1 * rest;
-    writeBall(end);
-    event.t_s = d->time - dt + tau;
-    event.p_WBall = at.p_W;
-    event.before = at;
-    event.after = out;
-    event.rolling = result.rolling;
-    step_events_.push_back(event);
+bool World::impulseSurface(int geom, Surface* surface, int* arm) const {
+  *arm = -1;
+  if (geom == table_geom_) {
+    *surface = Surface::kTable;
+  } else if (geom == net_geom_) {
+    *surface = Surface::kNet;
+  } else if (geom == arms_[0].racket_face_geom || geom == arms_[1].racket_face_geom) {
+    *surface = Surface::kRacket;
+    *arm = geom == arms_[0].racket_face_geom ? 0 : 1;
+  } else {
+    return false;
   }
+  return true;
+}
+
+std::optional<World::Impact> World::earliestImpact(const BallState& s0) const {
+  const mjModel* m = model_;
+  mjData* d = data_;
+  const double dt = m->opt.timestep;
+  std::optional<Impact> earliest;
+  const Eigen::Vector3d a0 = flightAcceleration(ball_, s0.v_W, s0.w_W);
+  for (int c = 0; c < d->ncon; ++c) {
+    const mjContact& con = d->contact[c];
+    int other = -1;
+    double sign = 1.0;  // frame normal points from geom1 to geom2
+    if (con.geom2 == ball_geom_) {
+      other = con.geom1;
+    } else if (con.geom1 == ball_geom_) {
+      other = con.geom2;
+      sign = -1.0;
+    } else {
+      continue;
+    }
+    Surface surface;
+    int arm_index = -1;
+    if (!impulseSurface(other, &surface, &arm_index)) continue;
+    const Eigen::Vector3d n_W = sign * Eigen::Vector3d(con.frame[0], con.frame[1], con.frame[2]);
+    // Velocity of the surface material at the contact point.
+    mjtNum vel[6];
+    mj_objectVelocity(m, d, mjOBJ_GEOM, other, vel, 0);
+    const Eigen::Vector3d p_surface = s0.p_W - (ball_.radius_m + con.dist) * n_W;
+    const Eigen::Vector3d p_geom(d->geom_xpos[3 * other], d->geom_xpos[3 * other + 1],
+                                 d->geom_xpos[3 * other + 2]);
+    const Eigen::Vector3d w_geom(vel[0], vel[1], vel[2]);
+    const Eigen::Vector3d v_geom(vel[3], vel[4], vel[5]);
+    Eigen::Vector3d u = v_geom + w_geom.cross(p_surface - p_geom);
+    const double v_n = (s0.v_W - u).dot(n_W);
+    if (v_n > -config_.min_impact_speed_mps) continue;
+    // Gap over the step: dist + v_n t + a_n t^2 / 2 (the surface's own acceleration over one
+    // step is negligible next to the ball's). Its first root, in the form that stays exact as
+    // a_n -> 0: t = 2 dist / (-v_n + sqrt(v_n^2 - 2 a_n dist)).
+    const double a_n = a0.dot(n_W);
+    double tau = 0.0;
+    if (con.dist > 0.0) {
+      const double disc = v_n * v_n - 2.0 * a_n * con.dist;
+      if (disc < 0.0) continue;  // decelerated away before touching
+      tau = 2.0 * con.dist / (-v_n + std::sqrt(disc));
+    }
+    if (tau > dt) continue;
+    if (earliest && tau >= earliest->tau_s) continue;
+    // The material point the ball meets at tau was at x - u tau at the step's start; its
+    // velocity there (a spinning racket's point velocities differ across the blade).
+    const Eigen::Vector3d p_meet = s0.p_W + s0.v_W * tau + 0.5 * a0 * tau * tau - ball_.radius_m * n_W;
+    u = v_geom + w_geom.cross(p_meet - u * tau - p_geom);
+    Impact impact;
+    impact.tau_s = tau;
+    impact.event.surface = surface;
+    impact.event.arm = arm_index;
+    impact.event.n_W = n_W;
+    impact.event.approach_speed_mps = -v_n;
+    impact.u_W = u;
+    earliest = impact;
+  }
+  return earliest;
+}
+
+void World::applyImpact(const Impact& impact, const BallState& s0) {
+  const double dt = model_->opt.timestep;
+  const double tau = impact.tau_s;
+  ContactEvent event = impact.event;
+  const Eigen::Vector3d a0 = flightAcceleration(ball_, s0.v_W, s0.w_W);
+  BallState at = s0;
+  at.p_W = s0.p_W + s0.v_W * tau + 0.5 * a0 * tau * tau;
+  at.v_W = s0.v_W + a0 * tau;
+  const SurfaceParams& params = event.surface == Surface::kTable ? config_.table
+                                : event.surface == Surface::kNet ? config_.net
+                                                                  : config_.racket;
+  const BounceResult result = bounce(ball_, params, at, event.n_W, impact.u_W);
+  const BallState& out = result.state;
+  const double rest = dt - tau;
+  const Eigen::Vector3d a1 = flightAcceleration(ball_, out.v_W, out.w_W);
+  BallState end = out;
+  end.p_W = out.p_W + out.v_W * rest + 0.5 * a1 * rest * rest;
+  end.v_W = out.v_W + a1 * rest;
+  writeBall(end);
+  event.t_s = data_->time - dt + tau;
+  event.p_WBall = at.p_W;
+  event.before = at;
+  event.after = out;
+  event.rolling = result.rolling;
+  step_events_.push_back(event);
 }
 
 BallState World::ballAt(double t_s) const {

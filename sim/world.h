@@ -24,6 +24,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <array>
+#include <optional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -65,8 +66,8 @@ struct ContactEvent {
   double t_s = 0.0;            // exact impact time
   Surface surface = Surface::kTable;
   int arm = -1;                // 0 or 1 for kRacket, else -1
-  Eigen::Vector3d p_WBall;     // ball centre at impact
-  Eigen::Vector3d n_W;         // surface normal towards the ball
+  Eigen::Vector3d p_WBall = Eigen::Vector3d::Zero();  // ball centre at impact
+  Eigen::Vector3d n_W = Eigen::Vector3d::UnitZ();     // surface normal towards the ball
   double approach_speed_mps = 0.0;  // normal speed of approach, > 0
   BallState before;            // ball state at impact, before and after the impulse
   BallState after;
@@ -153,8 +154,24 @@ class World {
   int warningCount() const;
 
  private:
+  // The earliest impact of a step on an impulse surface: its time after the step's start, the
+  // contact (surface, arm, normal, approach speed; time and states are filled when applied) and
+  // the surface material's velocity where the ball meets it (m/s, world).
+  struct Impact {
+    double tau_s = 0.0;
+    ContactEvent event;
+    Eigen::Vector3d u_W = Eigen::Vector3d::Zero();
+  };
+
   int id(mjtObj type, const std::string& name) const;
+  ArmIds findArm(const std::string& prefix) const;
   void writeBall(const BallState& state);
+  // Whether `geom` is an impulse surface (table, net, a racket face) and which; arm -1 if none.
+  bool impulseSurface(int geom, Surface* surface, int* arm) const;
+  // Over the contacts of mj_step1, for the ball at s0 at the step's start.
+  std::optional<Impact> earliestImpact(const BallState& s0) const;
+  // Replaces MuJoCo's ball state after mj_step2: flight to the impact, bounce, flight to the end.
+  void applyImpact(const Impact& impact, const BallState& s0);
 
   WorldConfig config_;
   BallParams ball_;

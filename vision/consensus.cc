@@ -101,6 +101,9 @@ void ConsensusWorkspace::reserve(int max_observations) {
   support_.reserve(capacity_);
 }
 
+// Algorithm 7's core, and the one function left over 80 lines on purpose: it reads against the
+// thesis's listing line by line (pair proposals, support, refit, the robust checks between them),
+// and its hot loops share the workspace's arrays, which helpers would have to pass around.
 void consensusTriangulate(const ConsensusModel& model, std::span<const Observation> observations,
                           const ConsensusOptions& options, ConsensusWorkspace* ws,
                           ConsensusResult* result) {

@@ -331,47 +331,37 @@ std::vector<const ConfigValue*> matchingReferenceRows(const ConfigValue& referen
   return out;
 }
 
-std::vector<std::string> writeReport(const ReportInput& input, const std::string& out_dir) {
-  std::ostringstream md;
-  md << "# " << input.title << "\n\n";
-  if (!input.description.empty()) md << input.description << "\n\n";
-  md << "Config `" << input.config_source << "`, seed " << input.seed << ", " << input.trials
-     << " trials per cell, commit `" << input.git_commit << "`.\n";
-  md << "Intervals are 95%: Wilson for rates, Student t for means.\n\n";
+namespace {
 
-  // Which columns are shown: key columns, then each value with its interval folded in.
-  std::vector<std::string> shown;
-  for (const std::string& c : input.columns) {
-    if (endsWith(c, "_ci95_lo") || endsWith(c, "_ci95_hi")) continue;
-    if (endsWith(c, "_std") && hasColumn(input.columns, c.substr(0, c.size() - 4))) continue;
-    shown.push_back(c);
-  }
-  const std::vector<std::string> keys =
-      input.reference != nullptr ? matchKeys(*input.reference, input.key_columns)
-                                 : input.key_columns;
-  // Reference value columns, in first-appearance order.
+// The reference rows' value columns (not match keys), in first-appearance order.
+std::vector<std::string> referenceColumns(const ReportInput& input,
+                                          const std::vector<std::string>& keys) {
   std::vector<std::string> ref_columns;
-  if (input.reference != nullptr) {
-    if (const ConfigValue* rows = input.reference->find("rows"); rows != nullptr) {
-      for (const ConfigValue& r : rows->items()) {
-        for (const auto& [k, v] : r.entries()) {
-          if (isMatchKey(keys, k)) continue;
-          if (std::find(ref_columns.begin(), ref_columns.end(), k) == ref_columns.end()) {
-            ref_columns.push_back(k);
-          }
+  if (input.reference == nullptr) return ref_columns;
+  if (const ConfigValue* rows = input.reference->find("rows"); rows != nullptr) {
+    for (const ConfigValue& r : rows->items()) {
+      for (const auto& [k, v] : r.entries()) {
+        if (isMatchKey(keys, k)) continue;
+        if (std::find(ref_columns.begin(), ref_columns.end(), k) == ref_columns.end()) {
+          ref_columns.push_back(k);
         }
       }
     }
-    if (const ConfigValue* source = input.reference->find("source"); source != nullptr) {
-      md << "Reference (\"thesis\" columns): " << source->toFlowString() << "\n\n";
-    }
   }
+  return ref_columns;
+}
+
+// The results table: `shown` columns with their intervals folded in, each reference column
+// ("thesis c") after its own column or, without one, at the end.
+void writeResultsTable(const ReportInput& input, const std::vector<std::string>& shown,
+                       const std::vector<std::string>& ref_columns, std::ostringstream& md) {
+  const auto isRef = [&](const std::string& c) {
+    return std::find(ref_columns.begin(), ref_columns.end(), c) != ref_columns.end();
+  };
   std::vector<std::string> header;
   for (const std::string& c : shown) {
     header.push_back(c);
-    if (std::find(ref_columns.begin(), ref_columns.end(), c) != ref_columns.end()) {
-      header.push_back("thesis " + c);
-    }
+    if (isRef(c)) header.push_back("thesis " + c);
   }
   for (const std::string& c : ref_columns) {
     if (!hasColumn(shown, c)) header.push_back("thesis " + c);
@@ -399,15 +389,41 @@ std::vector<std::string> writeReport(const ReportInput& input, const std::string
       const std::string hi = fieldOf(input.columns, fields, c + "_ci95_hi");
       if (!lo.empty() && !hi.empty()) cell += " [" + shortNumber(lo) + ", " + shortNumber(hi) + "]";
       md << " " << cell << " |";
-      if (std::find(ref_columns.begin(), ref_columns.end(), c) != ref_columns.end()) {
-        md << " " << refValue(c) << " |";
-      }
+      if (isRef(c)) md << " " << refValue(c) << " |";
     }
     for (const std::string& c : ref_columns) {
       if (!hasColumn(shown, c)) md << " " << refValue(c) << " |";
     }
     md << "\n";
   }
+}
+
+}  // namespace
+
+std::vector<std::string> writeReport(const ReportInput& input, const std::string& out_dir) {
+  std::ostringstream md;
+  md << "# " << input.title << "\n\n";
+  if (!input.description.empty()) md << input.description << "\n\n";
+  md << "Config `" << input.config_source << "`, seed " << input.seed << ", " << input.trials
+     << " trials per cell, commit `" << input.git_commit << "`.\n";
+  md << "Intervals are 95%: Wilson for rates, Student t for means.\n\n";
+
+  // Which columns are shown: key columns, then each value with its interval folded in.
+  std::vector<std::string> shown;
+  for (const std::string& c : input.columns) {
+    if (endsWith(c, "_ci95_lo") || endsWith(c, "_ci95_hi")) continue;
+    if (endsWith(c, "_std") && hasColumn(input.columns, c.substr(0, c.size() - 4))) continue;
+    shown.push_back(c);
+  }
+  const std::vector<std::string> keys =
+      input.reference != nullptr ? matchKeys(*input.reference, input.key_columns)
+                                 : input.key_columns;
+  if (input.reference != nullptr) {
+    if (const ConfigValue* source = input.reference->find("source"); source != nullptr) {
+      md << "Reference (\"thesis\" columns): " << source->toFlowString() << "\n\n";
+    }
+  }
+  writeResultsTable(input, shown, referenceColumns(input, keys), md);
 
   std::vector<std::string> problems;
   if (input.plots != nullptr && input.plots->isSequence()) {

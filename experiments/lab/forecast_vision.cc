@@ -10,17 +10,49 @@
 
 #include "core/random.h"
 #include "experiments/harness/renamed_keys.h"
+#include "experiments/lab/consensus_config.h"
 #include "sim/camera_rig.h"
 #include "vision/rig_yaml.h"
 
 namespace ttlab::experiments {
 namespace {
 
-Eigen::Vector3d vector3(const Params& p, std::string_view key, const Eigen::Vector3d& fallback) {
-  const std::vector<double> v =
-      p.numbers(key, std::vector<double>{fallback.x(), fallback.y(), fallback.z()});
-  if (v.size() != 3) p.fail(key, "expected a list of 3 numbers [x, y, z] in metres");
-  return {v[0], v[1], v[2]};
+// The comma-separated fields of one line of a `ttlab record` file (plain numbers, no quoting),
+// without a trailing '\r'.
+void splitCsvLine(const std::string& text, std::vector<std::string>* fields) {
+  fields->clear();
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t comma = text.find(',', start);
+    fields->push_back(text.substr(start, comma == std::string::npos ? std::string::npos
+                                                                    : comma - start));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  if (!fields->empty() && !fields->back().empty() && fields->back().back() == '\r') {
+    fields->back().pop_back();
+  }
+}
+
+std::size_t recordColumn(const std::vector<std::string>& header, const char* name,
+                         const std::string& path) {
+  const auto it = std::find(header.begin(), header.end(), name);
+  if (it == header.end()) {
+    throw std::runtime_error(path + ": no column '" + name +
+                             "' (expected a `ttlab record` trajectories.csv)");
+  }
+  return static_cast<std::size_t>(it - header.begin());
+}
+
+// Field c as a finite number; `where` ("path:line: ") prefixes the error.
+double csvNumber(const std::vector<std::string>& fields, std::size_t c, const std::string& where) {
+  char* end = nullptr;
+  const double v = std::strtod(fields[c].c_str(), &end);
+  if (fields[c].empty() || *end != '\0' || !std::isfinite(v)) {
+    throw std::runtime_error(where + "field " + std::to_string(c + 1) +
+                             ": expected a number, got \"" + fields[c] + "\"");
+  }
+  return v;
 }
 
 }  // namespace
@@ -33,12 +65,7 @@ GeometricVisionConfig readGeometricVisionConfig(const Params& p) {
   c.detection_miss_prob = p.number("detection_miss_prob", c.detection_miss_prob, 0.0, 1.0);
   c.epsilon_px = p.number("epsilon_px", c.epsilon_px, 1e-6);
   c.consensus = vision::parseConsensusMethod(p.choice("consensus", {"alg7", "robust"}, "robust"));
-  const Params gate = p.section("gate_m");
-  c.gate_W = Eigen::AlignedBox3d(vector3(gate, "min", c.gate_W.min()),
-                                 vector3(gate, "max", c.gate_W.max()));
-  if ((c.gate_W.max() - c.gate_W.min()).minCoeff() <= 0.0) {
-    p.fail("gate_m", "expected min < max in every axis");
-  }
+  c.gate_W = readBox(p, "gate_m", c.gate_W);
   c.rig_path = p.has("rig") ? p.path("rig") : "";
   return c;
 }
@@ -68,9 +95,13 @@ Eigen::Vector3d GeometricVision::observe(const Eigen::Vector3d& p_W, std::mt1993
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   std::size_t kept = 0;
   for (std::size_t i = 0; i < obs.size(); ++i) {
-    if (unit(rng) >= config_.detection_miss_prob) obs[kept++] = obs[i];
+    if (unit(rng) >= config_.detection_miss_prob) {
+      detections.is_inlier[kept] = detections.is_inlier[i];
+      obs[kept++] = obs[i];
+    }
   }
   obs.resize(kept);
+  detections.is_inlier.resize(kept);
   vision::consensusTriangulate(*model_, obs, options_, &workspace, &result);
   return result.found ? result.p_W
                       : Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
@@ -86,30 +117,10 @@ std::vector<std::vector<Eigen::Vector3d>> readRecordedFlights(const std::string&
   if (!in) throw std::runtime_error(path + ": cannot open (run `ttlab record` first?)");
   std::string line;
   std::vector<std::string> fields;
-  auto split = [&](const std::string& text) {
-    fields.clear();
-    std::size_t start = 0;
-    for (;;) {
-      const std::size_t comma = text.find(',', start);
-      fields.push_back(text.substr(start, comma == std::string::npos ? std::string::npos
-                                                                     : comma - start));
-      if (comma == std::string::npos) break;
-      start = comma + 1;
-    }
-    if (!fields.empty() && !fields.back().empty() && fields.back().back() == '\r') {
-      fields.back().pop_back();
-    }
-  };
+  const auto split = [&](const std::string& text) { splitCsvLine(text, &fields); };
   if (!std::getline(in, line)) throw std::runtime_error(path + ": empty file");
   split(line);
-  auto column = [&](const char* name) {
-    const auto it = std::find(fields.begin(), fields.end(), name);
-    if (it == fields.end()) {
-      throw std::runtime_error(path + ": no column '" + name +
-                               "' (expected a `ttlab record` trajectories.csv)");
-    }
-    return static_cast<std::size_t>(it - fields.begin());
-  };
+  const auto column = [&](const char* name) { return recordColumn(fields, name, path); };
   const std::size_t c_traj = column("trajectory"), c_frame = column("frame"), c_x = column("x_m"),
                     c_y = column("y_m"), c_z = column("z_m");
   const std::size_t c_net = net_hit != nullptr ? column("net_hit") : 0;
@@ -128,15 +139,7 @@ std::vector<std::vector<Eigen::Vector3d>> readRecordedFlights(const std::string&
       throw std::runtime_error(where + "expected " + std::to_string(width) + " fields, got " +
                                std::to_string(fields.size()));
     }
-    auto number = [&](std::size_t c) {
-      char* end = nullptr;
-      const double v = std::strtod(fields[c].c_str(), &end);
-      if (fields[c].empty() || *end != '\0' || !std::isfinite(v)) {
-        throw std::runtime_error(where + "field " + std::to_string(c + 1) +
-                                 ": expected a number, got \"" + fields[c] + "\"");
-      }
-      return v;
-    };
+    const auto number = [&](std::size_t c) { return csvNumber(fields, c, where); };
     const double id_value = number(c_traj);
     if (id_value < 0 || id_value != std::floor(id_value) || id_value > 1e7) {
       throw std::runtime_error(where + "trajectory id must be a whole number in [0, 1e7]");
