@@ -9,10 +9,11 @@ namespace ttlab::vision {
 void simulateDetections(const CameraRig& rig, const Eigen::Vector3d& p_W,
                         const DetectionSimOptions& options, std::mt19937_64& rng,
                         SimulatedDetections* out) {
-  TTLAB_CHECK(options.noise_px >= 0.0, "simulateDetections", "noise_px is ", options.noise_px,
-              ", expected >= 0");
-  TTLAB_CHECK(options.outlier_prob >= 0.0 && options.outlier_prob <= 1.0, "simulateDetections",
-              "outlier_prob is ", options.outlier_prob, ", expected in [0, 1]");
+  TTLAB_CHECK(options.pixel_noise_px >= 0.0, "simulateDetections", "pixel_noise_px is ",
+              options.pixel_noise_px, ", expected >= 0");
+  TTLAB_CHECK(options.detection_outlier_prob >= 0.0 && options.detection_outlier_prob <= 1.0,
+              "simulateDetections", "detection_outlier_prob is ", options.detection_outlier_prob,
+              ", expected in [0, 1]");
   out->observations.clear();
   out->is_inlier.clear();
   out->visible = 0;
@@ -25,9 +26,9 @@ void simulateDetections(const CameraRig& rig, const Eigen::Vector3d& p_W,
     const bool sees = uv.has_value() && cam.isInImage(*uv);
     out->visible += sees;
     // Draw in a fixed order whatever the branch, so streams do not shift between methods.
-    const double du = options.noise_px * noise(rng);
-    const double dv = options.noise_px * noise(rng);
-    const bool outlier = unit(rng) < options.outlier_prob;
+    const double du = options.pixel_noise_px * noise(rng);
+    const double dv = options.pixel_noise_px * noise(rng);
+    const bool outlier = unit(rng) < options.detection_outlier_prob;
     const double ru = unit(rng) * cam.intrinsics().width_px - 0.5;
     const double rv = unit(rng) * cam.intrinsics().height_px - 0.5;
     if (outlier) {

@@ -1,7 +1,7 @@
 // The table-3.1 simulation of a detector: what each camera of a rig reports for a ball at p_W.
 //
 // A camera that sees the ball (in front, projection inside the image) reports its projection plus
-// isotropic Gaussian pixel noise; with probability `outlier_prob` the report is replaced by a
+// isotropic Gaussian pixel noise; with probability `detection_outlier_prob` the report is replaced by a
 // uniformly random pixel of the image (thesis section 3.3.1). A camera that does not see the ball
 // reports such a random pixel with the same probability and nothing otherwise. Units: metres,
 // pixels; world frame W.
@@ -18,8 +18,9 @@
 namespace ttlab::vision {
 
 struct DetectionSimOptions {
-  double noise_px = 1.3;
-  double outlier_prob = 0.0;
+  // The names of the config keys that set them (configs/table_3_1.yaml and every vision section).
+  double pixel_noise_px = 1.3;        // standard deviation per image axis
+  double detection_outlier_prob = 0.0;
 };
 
 struct SimulatedDetections {

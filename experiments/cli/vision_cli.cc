@@ -1,7 +1,7 @@
 // CLI subcommands of the ball tracker (thesis chapter 3).
 //
 // `ttlab vision triangulate --rig RIG.yaml --obs OBS.csv --out OUT.csv [--epsilon PX]
-//                           [--method alg7|robust] [--gate XMIN YMIN ZMIN XMAX YMAX ZMAX]`
+//                           [--consensus alg7|robust] [--gate XMIN YMIN ZMIN XMAX YMAX ZMAX]`
 //   OBS.csv: header with columns frame,camera,u,v (others ignored); one row per detection:
 //   frame an integer >= 0, camera a name from the rig, u and v finite pixels. A camera at most
 //   once per frame. OUT.csv: frame,x,y,z,support,reproj_px, one row per input frame in ascending
@@ -49,16 +49,20 @@ struct TriangulateArgs {
   std::string obs;
   std::string out;
   double epsilon_px = 4.0;
-  std::string method = "alg7";
+  std::string consensus = "alg7";
+  std::string old_method;  // --method, refused: configs call the choice `consensus`
   std::vector<double> gate;
 };
 
 int triangulateCommand(const TriangulateArgs& args) {
+  if (!args.old_method.empty()) {
+    throw ConfigError({"--method", 0, 0}, "--method", "--method was renamed: use --consensus");
+  }
   const vision::CameraRig rig = vision::readRigYaml(args.rig);
   const DetectionFrames frames = parseDetections(readFile(args.obs), args.obs, rig);
 
   vision::ConsensusOptions options;
-  options.method = vision::parseConsensusMethod(args.method);
+  options.method = vision::parseConsensusMethod(args.consensus);
   options.epsilon_px = args.epsilon_px;
   if (!args.gate.empty()) {
     if (args.gate.size() != 6) {
@@ -82,7 +86,7 @@ int triangulateCommand(const TriangulateArgs& args) {
   }
   writeFileAtomically(args.out, out.str());
   std::printf("ttlab vision triangulate: %d of %zu frames with a position (%s, epsilon %g px) -> %s\n",
-              found, frames.size(), args.method.c_str(), args.epsilon_px, args.out.c_str());
+              found, frames.size(), args.consensus.c_str(), args.epsilon_px, args.out.c_str());
   return 0;
 }
 
@@ -162,8 +166,9 @@ TTLAB_REGISTER_SUBCOMMAND(
       app.add_option("--out", args->out, "Output CSV: frame,x,y,z,support,reproj_px")->required();
       app.add_option("--epsilon", args->epsilon_px, "Support threshold on reprojection error (px)")
           ->check(CLI::PositiveNumber);
-      app.add_option("--method", args->method, "alg7 (the thesis) or robust (ours)")
+      app.add_option("--consensus", args->consensus, "alg7 (the thesis) or robust (ours)")
           ->check(CLI::IsMember({"alg7", "robust"}));
+      app.add_option("--method", args->old_method, "renamed: --consensus")->group("");
       app.add_option("--gate", args->gate,
                      "robust: the volume a ball can be in, XMIN YMIN ZMIN XMAX YMAX ZMAX (m)")
           ->expected(6);

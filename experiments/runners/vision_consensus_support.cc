@@ -30,8 +30,8 @@ class ConsensusSupport final : public Experiment {
     }
     options_ = readConsensusOptions(p);
     options_.method = vision::parseConsensusMethod(p.choice("consensus", {"alg7", "robust"}));
-    sim_.noise_px = p.number("pixel_noise_px", 1.3, 0.0);
-    sim_.outlier_prob = p.number("detection_outlier_prob", 0.1, 0.0, 1.0);
+    sim_.pixel_noise_px = p.number("pixel_noise_px", 1.3, 0.0);
+    sim_.detection_outlier_prob = p.number("detection_outlier_prob", 0.1, 0.0, 1.0);
     workspace_W_ = readBox(p, "workspace_m", kRobotWorkspace_W);
   }
 

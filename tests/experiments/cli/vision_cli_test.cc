@@ -58,7 +58,7 @@ TEST_F(VisionTriangulateCliTest, TriangulatesFramesAndReportsFailures) {
            formatNumber(reported.y()) + "\n";
   }
   obs += "3,cam1,100,200\n";
-  const CliRun run = triangulate(obs, "--method robust --epsilon 3");
+  const CliRun run = triangulate(obs, "--consensus robust --epsilon 3");
   ASSERT_EQ(run.code, 0) << run.output;
   const CsvTable out = readCsvFile(dir_ / "out.csv");
   EXPECT_EQ(out.header, (std::vector<std::string>{"frame", "x", "y", "z", "support", "reproj_px"}));
@@ -70,6 +70,12 @@ TEST_F(VisionTriangulateCliTest, TriangulatesFramesAndReportsFailures) {
   EXPECT_NEAR(csvNumber(out, 1, 2), p.y(), 1e-9);
   EXPECT_NEAR(csvNumber(out, 1, 3), p.z(), 1e-9);
   EXPECT_EQ(out.rows[1][4], "3");
+}
+
+TEST_F(VisionTriangulateCliTest, TheOldMethodOptionIsRefusedNamingConsensus) {
+  const CliRun run = triangulate("frame,camera,u,v\n0,cam0,1,2\n", "--method robust");
+  EXPECT_EQ(run.code, 2);  // a usage error, like every ConfigError
+  EXPECT_THAT(run.output, ::testing::HasSubstr("--method was renamed: use --consensus"));
 }
 
 TEST_F(VisionTriangulateCliTest, BadRowsAreErrorsWithLineNumbers) {
