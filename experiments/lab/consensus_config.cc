@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "experiments/harness/renamed_keys.h"
 #include "experiments/harness/stats.h"
 #include "sim/camera_rig.h"
 #include "vision/rig_yaml.h"
@@ -124,6 +125,22 @@ void addConsensusAccuracyColumns(const std::vector<double>& error_cm_all,
   row->add("failure_rate_ci95_hi", f.hi);
   row->add("fewer_than_two_inliers_rate", rate(few));
   row->add("visible_cameras", mean(visible));
+}
+
+SimulatedConsensusCell::SimulatedConsensusCell(const Params& p, double default_outlier_prob)
+    : rig_spec(p, static_cast<int>(p.integer("cameras", 4, 2, 1000))) {
+  refuseRenamedKeys(p, kRenamedVisionKeys);
+  options = readConsensusOptions(p);
+  options.method = vision::parseConsensusMethod(p.choice("consensus", {"alg7", "robust"}));
+  sim.pixel_noise_px = p.number("pixel_noise_px", 1.3, 0.0);
+  sim.detection_outlier_prob =
+      p.number("detection_outlier_prob", default_outlier_prob, 0.0, 1.0);
+  workspace_W = readBox(p, "workspace_m", kRobotWorkspace_W);
+}
+
+void SimulatedConsensusCell::build() {
+  rig = rig_spec.build();
+  model = std::make_unique<vision::ConsensusModel>(rig);
 }
 
 }  // namespace ttlab::experiments

@@ -3,6 +3,7 @@
 // consensus options, and table 3.1's result columns.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -14,6 +15,7 @@
 #include "experiments/harness/params.h"
 #include "vision/camera.h"
 #include "vision/consensus.h"
+#include "vision/detection_sim.h"
 
 namespace ttlab::experiments {
 
@@ -59,5 +61,20 @@ void addConsensusAccuracyColumns(const std::vector<double>& error_cm_all,
                                  const std::vector<double>& gross_all,
                                  const std::vector<double>& failure, const std::vector<double>& few,
                                  const std::vector<double>& visible, ResultRow* row);
+
+// A cell of simulated detections and one consensus method: keys cameras, rig, pixel_noise_px,
+// detection_outlier_prob, consensus, epsilon_px, gate_m, robust and workspace_m (the ball's
+// region); the old key names are refused. build() makes the rig and its model (prepare() time).
+struct SimulatedConsensusCell {
+  SimulatedConsensusCell(const Params& p, double default_outlier_prob);
+  void build();
+
+  RigSpec rig_spec;
+  vision::ConsensusOptions options;
+  vision::DetectionSimOptions sim;
+  Eigen::AlignedBox3d workspace_W;
+  vision::CameraRig rig;
+  std::unique_ptr<vision::ConsensusModel> model;
+};
 
 }  // namespace ttlab::experiments

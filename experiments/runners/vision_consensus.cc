@@ -9,7 +9,6 @@
 #include <vector>
 
 #include "experiments/harness/experiment.h"
-#include "experiments/harness/renamed_keys.h"
 #include "experiments/lab/consensus_config.h"
 #include "vision/camera.h"
 #include "vision/consensus.h"
@@ -23,15 +22,7 @@ using vision::CameraRig;
 class ConsensusAccuracy final : public Experiment {
  public:
   explicit ConsensusAccuracy(const Params& p)
-      : rig_spec_(p, static_cast<int>(p.integer("cameras", 4, 2, 1000))) {
-    refuseRenamedKeys(p, kRenamedVisionKeys);
-    options_ = readConsensusOptions(p);
-    options_.method = vision::parseConsensusMethod(p.choice("consensus", {"alg7", "robust"}));
-    sim_.pixel_noise_px = p.number("pixel_noise_px", 1.3, 0.0);
-    sim_.detection_outlier_prob = p.number("detection_outlier_prob", 0.0, 0.0, 1.0);
-    gross_error_cm_ = p.number("gross_error_cm", 10.0, 0.0);
-    workspace_W_ = readBox(p, "workspace_m", kRobotWorkspace_W);
-  }
+      : cell_(p, 0.0), gross_error_cm_(p.number("gross_error_cm", 10.0, 0.0)) {}
 
   std::vector<MetricSpec> metrics() const override {
     return {{"error_cm", MetricSpec::Kind::kMean},
@@ -41,18 +32,16 @@ class ConsensusAccuracy final : public Experiment {
             {"visible_cameras", MetricSpec::Kind::kMean}};
   }
 
-  void prepare(std::mt19937_64&) override {
-    rig_ = rig_spec_.build();
-    model_ = std::make_unique<vision::ConsensusModel>(rig_);
-  }
+  void prepare(std::mt19937_64&) override { cell_.build(); }
 
   TrialRecord runTrial(std::int64_t, std::mt19937_64& rng) const override {
     thread_local vision::ConsensusWorkspace workspace;
     thread_local vision::ConsensusResult result;
     thread_local vision::SimulatedDetections detections;
-    const Eigen::Vector3d p_W = vision::uniformInBox(workspace_W_, rng);
-    vision::simulateDetections(rig_, p_W, sim_, rng, &detections);
-    vision::consensusTriangulate(*model_, detections.observations, options_, &workspace, &result);
+    const Eigen::Vector3d p_W = vision::uniformInBox(cell_.workspace_W, rng);
+    vision::simulateDetections(cell_.rig, p_W, cell_.sim, rng, &detections);
+    vision::consensusTriangulate(*cell_.model, detections.observations, cell_.options, &workspace,
+                                 &result);
     const double nan = std::nan("");
     const double error_cm = result.found ? 100.0 * (result.p_W - p_W).norm() : nan;
     return {error_cm, result.found ? (error_cm > gross_error_cm_ ? 1.0 : 0.0) : nan,
@@ -75,13 +64,8 @@ class ConsensusAccuracy final : public Experiment {
   }
 
  private:
-  RigSpec rig_spec_;
-  vision::ConsensusOptions options_;
-  vision::DetectionSimOptions sim_;
+  SimulatedConsensusCell cell_;
   double gross_error_cm_ = 10.0;
-  Eigen::AlignedBox3d workspace_W_;
-  CameraRig rig_;
-  std::unique_ptr<vision::ConsensusModel> model_;
 };
 
 // Rendered images are their own runner now; `mode: geometric` stays accepted.

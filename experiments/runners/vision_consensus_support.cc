@@ -8,7 +8,6 @@
 #include <vector>
 
 #include "experiments/harness/experiment.h"
-#include "experiments/harness/renamed_keys.h"
 #include "experiments/lab/consensus_config.h"
 #include "vision/camera.h"
 #include "vision/consensus.h"
@@ -21,18 +20,11 @@ using vision::CameraRig;
 
 class ConsensusSupport final : public Experiment {
  public:
-  explicit ConsensusSupport(const Params& p)
-      : rig_spec_(p, static_cast<int>(p.integer("cameras", 4, 2, 1000))) {
-    refuseRenamedKeys(p, kRenamedVisionKeys);
+  explicit ConsensusSupport(const Params& p) : cell_(p, 0.1) {
     if (p.has("repeats")) {
       p.fail("repeats", "timing repeats are build/bin/vision_bench's (BM_Consensus); one trial is "
                         "one frame");
     }
-    options_ = readConsensusOptions(p);
-    options_.method = vision::parseConsensusMethod(p.choice("consensus", {"alg7", "robust"}));
-    sim_.pixel_noise_px = p.number("pixel_noise_px", 1.3, 0.0);
-    sim_.detection_outlier_prob = p.number("detection_outlier_prob", 0.1, 0.0, 1.0);
-    workspace_W_ = readBox(p, "workspace_m", kRobotWorkspace_W);
   }
 
   std::vector<MetricSpec> metrics() const override {
@@ -43,10 +35,7 @@ class ConsensusSupport final : public Experiment {
             {"inliers_dropped", MetricSpec::Kind::kMean}};
   }
 
-  void prepare(std::mt19937_64&) override {
-    rig_ = rig_spec_.build();
-    model_ = std::make_unique<vision::ConsensusModel>(rig_);
-  }
+  void prepare(std::mt19937_64&) override { cell_.build(); }
 
   // outliers: the frame's random-pixel reports; outliers_kept: those among the supporters;
   // inliers_dropped: reports of the ball that are not supporters (all of them when nothing is
@@ -55,9 +44,10 @@ class ConsensusSupport final : public Experiment {
     thread_local vision::ConsensusWorkspace workspace;
     thread_local vision::ConsensusResult result;
     thread_local vision::SimulatedDetections detections;
-    vision::simulateDetections(rig_, vision::uniformInBox(workspace_W_, rng), sim_, rng,
-                               &detections);
-    vision::consensusTriangulate(*model_, detections.observations, options_, &workspace, &result);
+    vision::simulateDetections(cell_.rig, vision::uniformInBox(cell_.workspace_W, rng), cell_.sim,
+                               rng, &detections);
+    vision::consensusTriangulate(*cell_.model, detections.observations, cell_.options, &workspace,
+                                 &result);
     const int observations = static_cast<int>(detections.observations.size());
     int outliers_kept = 0, inliers_kept = 0;
     if (result.found) {
@@ -73,12 +63,7 @@ class ConsensusSupport final : public Experiment {
   }
 
  private:
-  RigSpec rig_spec_;
-  vision::ConsensusOptions options_;
-  vision::DetectionSimOptions sim_;
-  Eigen::AlignedBox3d workspace_W_;
-  CameraRig rig_;
-  std::unique_ptr<vision::ConsensusModel> model_;
+  SimulatedConsensusCell cell_;
 };
 
 TTLAB_REGISTER_EXPERIMENT(

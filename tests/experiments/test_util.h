@@ -15,6 +15,7 @@
 #include <sstream>
 #include <string>
 #include <variant>
+#include <vector>
 
 #include "experiments/harness/harness.h"
 
@@ -46,6 +47,18 @@ inline std::string slurp(const std::string& path) {
 
 inline void writeText(const std::string& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;
+}
+
+// Runs configs/<name> of the source tree into `dir` with `overrides`.
+inline RunSummary runSourceConfig(const std::string& name, const TempDir& dir,
+                                  std::vector<std::string> overrides, int jobs = 2) {
+  RunOptions options;
+  options.config_path = std::string(TTLAB_TEST_SOURCE_DIR) + "/configs/" + name;
+  options.out_dir = dir.str();
+  options.overrides = std::move(overrides);
+  options.jobs = jobs;
+  options.progress = false;
+  return runExperimentConfig(options);
 }
 
 // What a `ttlab` command printed and its exit code.

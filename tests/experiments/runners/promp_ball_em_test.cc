@@ -11,20 +11,9 @@
 namespace ttlab::experiments {
 namespace {
 
-RunSummary runConfig(const std::string& name, const testing::TempDir& dir,
-                     std::vector<std::string> overrides) {
-  RunOptions options;
-  options.config_path = std::string(TTLAB_TEST_SOURCE_DIR) + "/configs/" + name;
-  options.out_dir = dir.str();
-  options.overrides = std::move(overrides);
-  options.jobs = 2;
-  options.progress = false;
-  return runExperimentConfig(options);
-}
-
 TEST(PrompBallEmTest, BallEmReportsLikelihoodCurvesAndErrors) {
   testing::TempDir dir;
-  const RunSummary s = runConfig(
+  const RunSummary s = testing::runSourceConfig(
       "fig_2_5.yaml", dir,
       {"trials=1", "params.iterations=3", "params.train_flights=12", "params.test_flights=3"});
   ASSERT_EQ(s.rows.size(), 8u);  // 2 methods x iterations 0..3

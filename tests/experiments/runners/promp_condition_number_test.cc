@@ -11,20 +11,9 @@
 namespace ttlab::experiments {
 namespace {
 
-RunSummary runConfig(const std::string& name, const testing::TempDir& dir,
-                     std::vector<std::string> overrides) {
-  RunOptions options;
-  options.config_path = std::string(TTLAB_TEST_SOURCE_DIR) + "/configs/" + name;
-  options.out_dir = dir.str();
-  options.overrides = std::move(overrides);
-  options.jobs = 2;
-  options.progress = false;
-  return runExperimentConfig(options);
-}
-
 TEST(PrompConditionNumberTest, ConditionNumberFavoursMapWithFewDemonstrations) {
   testing::TempDir dir;
-  const RunSummary s = runConfig(
+  const RunSummary s = testing::runSourceConfig(
       "fig_2_4.yaml", dir,
       {"trials=1", "sweep.demos=[10]", "params.iterations=20", "params.min_samples=50",
        "params.max_samples=60"});

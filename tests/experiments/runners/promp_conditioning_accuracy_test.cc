@@ -13,20 +13,9 @@
 namespace ttlab::experiments {
 namespace {
 
-RunSummary runConfig(const std::string& name, const testing::TempDir& dir,
-                     std::vector<std::string> overrides) {
-  RunOptions options;
-  options.config_path = std::string(TTLAB_TEST_SOURCE_DIR) + "/configs/" + name;
-  options.out_dir = dir.str();
-  options.overrides = std::move(overrides);
-  options.jobs = 2;
-  options.progress = false;
-  return runExperimentConfig(options);
-}
-
 TEST(PrompConditioningAccuracyTest, ConditioningReproducesTheJointStateAndApproachesTheTarget) {
   testing::TempDir dir;
-  const RunSummary s = runConfig("table_2_1.yaml", dir, {"trials=20", "sweep.kd=[35, 350]"});
+  const RunSummary s = testing::runSourceConfig("table_2_1.yaml", dir, {"trials=20", "sweep.kd=[35, 350]"});
   ASSERT_EQ(s.rows.size(), 2u);
   for (const auto& row : s.rows) {
     // Conditioning on a joint state: the conditioned mean is that state but for the pull of the
