@@ -1,5 +1,5 @@
-// Tests for experiments/runners/vision_experiments.cc: a CI-sized run of configs/table_3_1.yaml checked
-// against the trends of thesis table 3.1, and determinism of both chapter-3 runners.
+// Tests for experiments/runners/vision_consensus.cc: a CI-sized run of configs/table_3_1.yaml checked
+// against the trends of thesis table 3.1, and the refused old keys.
 #include <cmath>
 #include <map>
 #include <string>
@@ -103,79 +103,28 @@ TEST_F(Table31Test, RobustHasFewerGrossErrorsThanAlgorithm7) {
   EXPECT_LT(robust, 0.7 * alg7);
 }
 
-TEST(VisionExperimentsTest, SameSeedSameResults) {
-  for (const char* config : {"table_3_1.yaml", "table_3_2.yaml"}) {
-    std::vector<std::vector<std::string>> runs;
-    for (int jobs : {1, 2}) {
-      testing::TempDir dir;
-      RunOptions options;
-      options.config_path = std::string(TTLAB_TEST_SOURCE_DIR) + "/configs/" + config;
-      options.out_dir = dir.str();
-      options.overrides = {"trials=3", "sweep.cameras=[4, 8]"};
-      if (std::string(config) == "table_3_2.yaml") options.overrides.push_back("params.repeats=5");
-      options.jobs = jobs;
-      options.progress = false;
-      const RunSummary s = runExperimentConfig(options);
-      runs.push_back({testing::slurp(dir / "trials.csv")});
-    }
-    if (std::string(config) == "table_3_1.yaml") {
-      EXPECT_EQ(runs[0], runs[1]) << config;
-    } else {
-      // Timings differ run to run; the shape of the output does not.
-      EXPECT_EQ(std::count(runs[0][0].begin(), runs[0][0].end(), '\n'),
-                std::count(runs[1][0].begin(), runs[1][0].end(), '\n'));
-    }
-  }
-}
-
-}  // namespace
-}  // namespace ttlab::experiments
-
-namespace ttlab::experiments {
-namespace {
-
-// configs/fig_3_4.yaml at CI size: rendered frames, a classifier trained on 6 rendered frames.
-TEST(VisionRacketTrackingTest, TracksTheBallOnTheRacketThroughRenderedImages) {
-  testing::TempDir dir;
-  RunOptions options;
-  options.config_path = std::string(TTLAB_TEST_SOURCE_DIR) + "/configs/fig_3_4.yaml";
-  options.out_dir = dir.str();
-  options.overrides = {"trials=6", "params.train_frames=6"};
-  options.jobs = 1;
-  options.progress = false;
-  const RunSummary s = runExperimentConfig(options);
-  std::map<std::string, double> total_fraction;
-  int summaries = 0;
-  for (const ResultRow& row : s.rows) {
-    const std::string method = testing::columnText(row, "method");
-    if (std::isnan(testing::columnNumber(row, "bin_lo_cm"))) {
-      ++summaries;
-      if (method != "rtblob") {
-        // Ours on clean rendered frames: every frame found, each within a ball diameter (4 cm).
-        EXPECT_EQ(testing::columnNumber(row, "failure_rate"), 0.0) << method;
-        EXPECT_LT(testing::columnNumber(row, "error_max_cm"), 4.0) << method;
-      }
-    } else {
-      total_fraction[method] += testing::columnNumber(row, "fraction");
-    }
-  }
-  EXPECT_EQ(summaries, 3);
-  // Histogram fractions of reported positions sum to one (float rounding only).
-  for (const auto& [method, f] : total_fraction) EXPECT_NEAR(f, 1.0, 1e-9) << method;
-}
-
 TEST(VisionConsensusTest, RenamedKeysAreRefusedWithTheirNewNames) {
   for (const auto& [old_key, new_key] :
        std::vector<std::pair<std::string, std::string>>{{"noise_px", "pixel_noise_px"},
                                                         {"outlier_prob", "detection_outlier_prob"},
                                                         {"method", "consensus"}}) {
     RunOptions options;
-    options.config_path = std::string(TTLAB_TEST_SOURCE_DIR) + "/configs/table_3_2.yaml";
+    options.config_path = std::string(TTLAB_TEST_SOURCE_DIR) + "/configs/table_3_1.yaml";
     options.overrides = {"params." + old_key + "=1"};
     EXPECT_THAT([&] { resolveConfig(options); },
                 ::testing::ThrowsMessage<ConfigError>(::testing::HasSubstr(
                     "params." + old_key + ": " + old_key + " was renamed: use " + new_key)));
   }
+}
+
+TEST(VisionConsensusTest, RenderedModeIsRefusedNamingItsRunner) {
+  RunOptions options;
+  options.config_path = std::string(TTLAB_TEST_SOURCE_DIR) + "/configs/table_3_1.yaml";
+  options.overrides = {"params.mode=rendered"};
+  EXPECT_THAT([&] { resolveConfig(options); },
+              ::testing::ThrowsMessage<ConfigError>(::testing::HasSubstr(
+                  "params.mode: mode: rendered is its own runner now: use experiment: "
+                  "vision_consensus_rendered")));
 }
 
 }  // namespace
