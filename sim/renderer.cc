@@ -2,8 +2,12 @@
 
 #include <GL/osmesa.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "core/check.h"
 
@@ -154,8 +158,7 @@ void Renderer::copyTile(int index, int buffer_width_px, CameraImage& frame) cons
   }
 }
 
-void Renderer::render(mjData* data, std::vector<CameraImage>& frames) {
-  TTLAB_CHECK(data != nullptr, "Renderer::render", "data is null");
+void Renderer::prepareFrames(const mjData* data, std::vector<CameraImage>& frames) const {
   const int n = numCameras();
   if (static_cast<int>(frames.size()) != n) frames.resize(n);
   for (int i = 0; i < n; ++i) {
@@ -163,10 +166,17 @@ void Renderer::render(mjData* data, std::vector<CameraImage>& frames) {
     frame.camera_id = camera_ids_[i];
     if (frame.camera_name != camera_names_[i]) frame.camera_name = camera_names_[i];
     frame.time_s = data->time;
+    frame.region = PixelRect{0, 0, options_.width_px, options_.height_px};
     frame.image.width_px = options_.width_px;
     frame.image.height_px = options_.height_px;
     frame.image.rgb.resize(3 * static_cast<std::size_t>(options_.width_px) * options_.height_px);
   }
+}
+
+void Renderer::render(mjData* data, std::vector<CameraImage>& frames) {
+  TTLAB_CHECK(data != nullptr, "Renderer::render", "data is null");
+  const int n = numCameras();
+  prepareFrames(data, frames);
 
   makeCurrent();
   // The geoms do not depend on the camera (mjr_render sorts transparent ones per camera), so the
@@ -189,6 +199,111 @@ void Renderer::render(mjData* data, std::vector<CameraImage>& frames) {
   }
   const int error = mjr_getError();
   TTLAB_CHECK(error == 0, "Renderer::render", "OpenGL error ", error);
+}
+
+void Renderer::renderRegions(mjData* data, const std::vector<PixelRect>& regions,
+                             std::vector<CameraImage>& frames) {
+  const char* where = "Renderer::renderRegions";
+  TTLAB_CHECK(data != nullptr, where, "data is null");
+  TTLAB_CHECK(!options_.tile_cameras, where, "regions need tile_cameras = false");
+  const int n = numCameras();
+  TTLAB_CHECK(static_cast<int>(regions.size()) == n, where, "got ", regions.size(),
+              " regions, expected one per camera (", n, ")");
+  prepareFrames(data, frames);
+
+  makeCurrent();
+  mjv_updateScene(model_, data, &option_, nullptr, &cameras_[0], mjCAT_ALL, &scene_);
+  all_geoms_.assign(scene_.geoms, scene_.geoms + scene_.ngeom);
+  drawn_geoms_.assign(n, 0);
+  for (int i = 0; i < n; ++i) {
+    // Clipped to the image.
+    const PixelRect& want = regions[i];
+    const int left = std::max(0, want.left_px), top = std::max(0, want.top_px);
+    const int right = std::min(options_.width_px, want.left_px + std::max(0, want.width_px));
+    const int bottom = std::min(options_.height_px, want.top_px + std::max(0, want.height_px));
+    CameraImage& frame = frames[i];
+    frame.region = PixelRect{left, top, std::max(0, right - left), std::max(0, bottom - top)};
+    if (frame.region.empty()) frame.region = PixelRect{};
+    frame.image.width_px = frame.region.width_px;
+    frame.image.height_px = frame.region.height_px;
+    frame.image.rgb.resize(3 * static_cast<std::size_t>(frame.image.width_px) *
+                           frame.image.height_px);
+    if (frame.region.empty()) continue;
+    if (i > 0) mjv_updateCamera(model_, data, &cameras_[i], &scene_);
+    renderRegion(frame.region, frame);
+    drawn_geoms_[i] = scene_.ngeom;
+  }
+  std::copy(all_geoms_.begin(), all_geoms_.end(), scene_.geoms);
+  scene_.ngeom = static_cast<int>(all_geoms_.size());
+  const int error = mjr_getError();
+  TTLAB_CHECK(error == 0, where, "OpenGL error ", error);
+}
+
+void Renderer::renderRegion(const PixelRect& region, CameraImage& frame) {
+  const double width_px = options_.width_px, height_px = options_.height_px;
+  for (mjvGLCamera& camera : scene_.camera) {
+    // The full image spans [center - half_width, center + half_width] x [bottom, top] on the near
+    // plane (mjr_render matches the half width to the viewport's aspect); one pixel is
+    // (top - bottom) / height_px wide and high, so the region's part is cut out pixel-exactly.
+    const double top = camera.frustum_top, bottom = camera.frustum_bottom;
+    const double pixel = (top - bottom) / height_px;
+    const double left = camera.frustum_center - 0.5 * width_px * pixel;
+    camera.frustum_center =
+        static_cast<float>(left + pixel * (region.left_px + 0.5 * region.width_px));
+    camera.frustum_top = static_cast<float>(top - pixel * region.top_px);
+    camera.frustum_bottom = static_cast<float>(top - pixel * (region.top_px + region.height_px));
+  }
+  cullGeoms(mjv_averageCamera(&scene_.camera[0], &scene_.camera[1]),
+            static_cast<double>(region.width_px) / region.height_px);
+  const mjrRect viewport{0, 0, region.width_px, region.height_px};
+  mjr_render(viewport, &scene_, &context_);
+  mjr_readPixels(readback_.data(), nullptr, viewport, &context_);
+  const std::size_t row_bytes = 3 * static_cast<std::size_t>(region.width_px);
+  for (int row = 0; row < region.height_px; ++row) {
+    // Image row 0 is the top: the last OpenGL row.
+    std::memcpy(frame.image.rgb.data() + row * row_bytes,
+                readback_.data() + (region.height_px - 1 - row) * row_bytes, row_bytes);
+  }
+}
+
+void Renderer::cullGeoms(const mjvGLCamera& camera, double aspect) {
+  if (options_.shadows || options_.reflections) {
+    // Shadow maps and mirror passes draw geoms outside the frustum into it.
+    std::copy(all_geoms_.begin(), all_geoms_.end(), scene_.geoms);
+    scene_.ngeom = static_cast<int>(all_geoms_.size());
+    return;
+  }
+  // Side planes of the (off-axis) frustum in camera coordinates (x right, y up, z forward), as
+  // inward normals; near = n, x in [l, r] and y in [b, t] at z = n; `aspect` = viewport width /
+  // height, from which mjr_render sets the horizontal extent.
+  const double n = camera.frustum_near;
+  const double half_width = 0.5 * static_cast<double>(camera.frustum_top - camera.frustum_bottom) *
+                            aspect;
+  const double l = camera.frustum_center - half_width, r = camera.frustum_center + half_width;
+  const double b = camera.frustum_bottom, t = camera.frustum_top;
+  const Eigen::Vector3d planes[4] = {Eigen::Vector3d(n, 0, -l).normalized(),
+                                     Eigen::Vector3d(-n, 0, r).normalized(),
+                                     Eigen::Vector3d(0, n, -b).normalized(),
+                                     Eigen::Vector3d(0, -n, t).normalized()};
+  const Eigen::Vector3d forward(camera.forward[0], camera.forward[1], camera.forward[2]);
+  const Eigen::Vector3d up(camera.up[0], camera.up[1], camera.up[2]);
+  const Eigen::Vector3d right = forward.cross(up);
+  const Eigen::Vector3d eye(camera.pos[0], camera.pos[1], camera.pos[2]);
+  int kept = 0;
+  for (const mjvGeom& geom : all_geoms_) {
+    bool visible = true;
+    // Model geoms have a bounding sphere about their frame; planes (rbound 0) and decor do not
+    // and are always drawn.
+    if (geom.modelrbound > 0.0f) {
+      const Eigen::Vector3d d = Eigen::Vector3d(geom.pos[0], geom.pos[1], geom.pos[2]) - eye;
+      const Eigen::Vector3d p_C(d.dot(right), d.dot(up), d.dot(forward));
+      for (const Eigen::Vector3d& plane : planes) {
+        if (plane.dot(p_C) < -geom.modelrbound) visible = false;
+      }
+    }
+    if (visible) scene_.geoms[kept++] = geom;
+  }
+  scene_.ngeom = kept;
 }
 
 }  // namespace ttlab::sim

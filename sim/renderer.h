@@ -20,6 +20,14 @@
 // One read-back per camera into an exactly image-sized buffer is faster than tiling all cameras
 // into one big buffer (`tile_cameras`): llvmpipe clears a whole buffer fast but a scissored tile
 // with a slow quad.
+//
+// Regions (renderRegions): a camera may render only a rectangle of its image. The viewport is the
+// rectangle's size and the camera's frustum is narrowed off-axis (mjvGLCamera's frustum_center,
+// bottom and top, set after the scene is built) to exactly the rectangle's part of the full
+// frustum, so each pixel is sampled at the same point as in the full image; geoms whose bounding
+// sphere lies wholly outside that narrowed frustum are left out of the camera's draw (they cannot
+// reach its pixels unless shadows or reflections are on, in which case nothing is culled). The
+// pixels equal the full image's up to rasterization rounding at edges (tests/sim/renderer_test.cc).
 #pragma once
 
 #include <mujoco/mujoco.h>
@@ -59,11 +67,26 @@ struct RgbImage {
   const std::uint8_t* pixel(int row, int col) const { return rgb.data() + 3 * (row * width_px + col); }
 };
 
+// A rectangle of a camera's image: columns [left_px, left_px + width_px) and rows [top_px,
+// top_px + height_px), row 0 on top (the image's own pixel convention).
+struct PixelRect {
+  int left_px = 0;
+  int top_px = 0;
+  int width_px = 0;
+  int height_px = 0;
+
+  bool empty() const { return width_px <= 0 || height_px <= 0; }
+};
+
 // One camera's image and the simulation time of the state it shows.
 struct CameraImage {
   int camera_id = -1;  // MuJoCo camera id
   std::string camera_name;
   double time_s = 0.0;  // mjData::time when rendered
+  // The part of the camera's full image that `image` holds: the whole image for render(), the
+  // requested rectangle for renderRegions() (empty: not rendered, `image` is 0 x 0). Pixel (row,
+  // col) of `image` is pixel (top_px + row, left_px + col) of the full image.
+  PixelRect region;
   RgbImage image;
 };
 
@@ -84,6 +107,15 @@ class Renderer {
   // cameras it does not change it.
   void render(mjData* data, std::vector<CameraImage>& frames);
 
+  // As render(), but camera i renders only `regions[i]` of its image (clipped to the image; an
+  // empty rectangle skips the camera). `regions` has numCameras() entries. Not with tile_cameras.
+  // Reuses `frames` without allocation once every image has been as large.
+  void renderRegions(mjData* data, const std::vector<PixelRect>& regions,
+                     std::vector<CameraImage>& frames);
+  // Geoms drawn for each camera by the last renderRegions() call, and the scene's total.
+  const std::vector<int>& drawnGeoms() const { return drawn_geoms_; }
+  int sceneGeoms() const { return static_cast<int>(all_geoms_.size()); }
+
   int numCameras() const { return static_cast<int>(cameras_.size()); }
   const std::vector<int>& cameraIds() const { return camera_ids_; }
   const RenderOptions& options() const { return options_; }
@@ -92,6 +124,9 @@ class Renderer {
   void makeCurrent();
   mjrRect tileViewport(int index) const;
   void copyTile(int index, int buffer_width_px, CameraImage& frame) const;
+  void prepareFrames(const mjData* data, std::vector<CameraImage>& frames) const;
+  void renderRegion(const PixelRect& region, CameraImage& frame);
+  void cullGeoms(const mjvGLCamera& camera, double aspect);
 
   const mjModel* model_;
   RenderOptions options_;
@@ -106,6 +141,8 @@ class Renderer {
   mjvScene scene_;
   mjrContext context_;
   std::vector<std::uint8_t> readback_;  // bottom-up RGB of the whole offscreen buffer
+  std::vector<mjvGeom> all_geoms_;       // the scene's geoms before a region's culling
+  std::vector<int> drawn_geoms_;
 };
 
 }  // namespace ttlab::sim

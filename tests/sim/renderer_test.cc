@@ -6,7 +6,9 @@
 #include <mujoco/mujoco.h>
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <string>
 #include <vector>
@@ -240,6 +242,139 @@ TEST(RendererWorldTest, BallCentroidMatchesProjectionInTheLab) {
   mju_user_warning = nullptr;
   g_warnings = nullptr;
   EXPECT_THAT(warnings, ::testing::IsEmpty());
+}
+
+// Pixels of `region` (an image of renderRegions) against the same pixels of `full`.
+struct RegionDifference {
+  int pixels = 0;
+  int differing_pixels = 0;  // any channel differs
+  int max_channel_difference = 0;
+};
+
+// `shift_px` moves the compared full-image pixels right (a negative control).
+RegionDifference compareRegion(const CameraImage& region, const CameraImage& full,
+                               int shift_px = 0) {
+  RegionDifference d;
+  for (int row = 0; row < region.image.height_px; ++row) {
+    for (int col = 0; col < region.image.width_px; ++col) {
+      const int full_col = std::clamp(region.region.left_px + col + shift_px, 0, full.image.width_px - 1);
+      const std::uint8_t* a = region.image.pixel(row, col);
+      const std::uint8_t* b = full.image.pixel(region.region.top_px + row, full_col);
+      int worst = 0;
+      for (int k = 0; k < 3; ++k) worst = std::max(worst, std::abs(a[k] - b[k]));
+      ++d.pixels;
+      d.differing_pixels += worst > 0;
+      d.max_channel_difference = std::max(d.max_channel_difference, worst);
+    }
+  }
+  return d;
+}
+
+// The part `rect` of a full image, as its own image.
+RgbImage crop(const RgbImage& full, const PixelRect& rect) {
+  RgbImage out;
+  out.width_px = rect.width_px;
+  out.height_px = rect.height_px;
+  for (int row = 0; row < rect.height_px; ++row) {
+    const std::uint8_t* source = full.pixel(rect.top_px + row, rect.left_px);
+    out.rgb.insert(out.rgb.end(), source, source + 3 * rect.width_px);
+  }
+  return out;
+}
+
+TEST(RendererWorldTest, RegionPixelsEqualTheFullImage) {
+  // Regions of the full lab (arms, rackets, table, net, gun, ball) against the full image of the
+  // same state: around the ball's projection in every camera, clipped at the image's edges, and
+  // over parts of the scene away from the ball (where its geom is culled).
+  // Tolerance: at most 0.1% of a region's pixels may differ. The off-axis frustum maps each pixel
+  // centre to the same ray as the full one up to float rounding of the frustum, so vertices may
+  // snap to a neighbouring point of llvmpipe's sub-pixel grid and a pixel whose centre lies that
+  // close to a triangle edge flips to the other side's colour (by any amount; as between tiles,
+  // TiledRenderingEqualsOneCameraAtATime). Measured: at most 6 pixels in a region. The negative
+  // control: the same comparison against the full image shifted by one pixel must exceed the
+  // tolerance around the ball, so a frustum off by a pixel, a flipped row order or a wrongly
+  // culled geom would fail.
+  // Detection: the ball's blob centroid (pixels differing from the ball-free view) in the region,
+  // shifted by the region's corner, within 0.01 px of the full image's.
+  World world;
+  world.resetHome();
+  world.setBall(BallState{Eigen::Vector3d(0.0, 0.0, -5.0), Eigen::Vector3d::Zero(),
+                          Eigen::Vector3d::Zero()});
+  world.forward();
+  Renderer renderer(world.model(), RenderOptions{});
+  std::vector<CameraImage> background, full, regions;
+  renderer.render(world.data(), background);
+  int culled_views = 0;
+  RegionDifference worst;
+  double max_centroid_px = 0.0;
+  for (const Eigen::Vector3d& p_WBall :
+       {Eigen::Vector3d(0.3, -0.4, 1.1), Eigen::Vector3d(-0.5, 1.2, 1.3),
+        Eigen::Vector3d(0.1, 0.9, 0.95)}) {
+    world.setBall(BallState{p_WBall, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()});
+    world.forward();
+    renderer.render(world.data(), full);
+    std::vector<PixelRect> around_ball, elsewhere;
+    for (int c = 0; c < renderer.numCameras(); ++c) {
+      const CameraModel camera =
+          cameraFromModel(*world.model(), *world.data(), full[c].camera_id, 640, 480);
+      const Eigen::Vector2d uv = projectPoint(camera, p_WBall);
+      around_ball.push_back(PixelRect{static_cast<int>(uv.x()) - 30, static_cast<int>(uv.y()) - 21,
+                                      61, 43});
+      elsewhere.push_back(c % 2 == 0 ? PixelRect{-40, 300, 250, 400} : PixelRect{200, 100, 320, 200});
+    }
+    for (const std::vector<PixelRect>& rects : {around_ball, elsewhere}) {
+      renderer.renderRegions(world.data(), rects, regions);
+      ASSERT_EQ(regions.size(), full.size());
+      for (int c = 0; c < renderer.numCameras(); ++c) {
+        ASSERT_FALSE(regions[c].region.empty());
+        ASSERT_EQ(regions[c].image.width_px, regions[c].region.width_px);
+        const RegionDifference d = compareRegion(regions[c], full[c]);
+        EXPECT_LE(d.differing_pixels, d.pixels / 1000) << full[c].camera_name;
+        worst.differing_pixels = std::max(worst.differing_pixels, d.differing_pixels);
+        worst.max_channel_difference = std::max(worst.max_channel_difference, d.max_channel_difference);
+        culled_views += renderer.drawnGeoms()[c] < renderer.sceneGeoms();
+        if (&rects == &around_ball) {
+          const Blob in_full = ballBlob(full[c].image, background[c].image);
+          const Blob in_region = ballBlob(regions[c].image, crop(background[c].image, regions[c].region));
+          ASSERT_GT(in_full.pixels, 10);
+          EXPECT_GT(compareRegion(regions[c], full[c], 1).differing_pixels, d.pixels / 1000);
+          ASSERT_EQ(in_region.pixels, in_full.pixels) << full[c].camera_name;
+          const Eigen::Vector2d corner(regions[c].region.left_px, regions[c].region.top_px);
+          max_centroid_px = std::max(max_centroid_px,
+                                     (in_region.centroid_px + corner - in_full.centroid_px).norm());
+        }
+      }
+    }
+  }
+  RecordProperty("region_max_differing_pixels", std::to_string(worst.differing_pixels));
+  RecordProperty("region_max_channel_difference", std::to_string(worst.max_channel_difference));
+  RecordProperty("region_max_centroid_difference_px", std::to_string(max_centroid_px));
+  std::printf("region: max differing pixels %d, max channel difference %d, centroid %.4f px\n",
+              worst.differing_pixels, worst.max_channel_difference, max_centroid_px);
+  EXPECT_LT(max_centroid_px, 0.01);
+  // Culling must have happened somewhere, or the test would not check it.
+  EXPECT_GT(culled_views, 0);
+}
+
+TEST_F(RendererTest, RegionsAreClippedAndEmptyRegionsSkipTheCamera) {
+  Renderer renderer(model_, RenderOptions{});
+  placeBall(Eigen::Vector3d(0.0, 0.0, 1.0));
+  std::vector<CameraImage> frames;
+  const std::vector<PixelRect> rects = {PixelRect{600, 450, 100, 100}, PixelRect{},
+                                        PixelRect{700, 0, 10, 10}, PixelRect{0, 0, 640, 480}};
+  renderer.renderRegions(data_, rects, frames);
+  ASSERT_EQ(frames.size(), 4u);
+  EXPECT_EQ(frames[0].region.width_px, 40);
+  EXPECT_EQ(frames[0].region.height_px, 30);
+  EXPECT_EQ(frames[0].image.rgb.size(), 3u * 40 * 30);
+  EXPECT_TRUE(frames[1].region.empty());
+  EXPECT_TRUE(frames[1].image.rgb.empty());
+  EXPECT_TRUE(frames[2].region.empty());  // wholly right of the image
+  EXPECT_EQ(frames[3].image.width_px, 640);
+  std::vector<CameraImage> full;
+  renderer.render(data_, full);
+  EXPECT_EQ(compareRegion(frames[3], full[3]).differing_pixels, 0);
+  EXPECT_THROW(renderer.renderRegions(data_, {PixelRect{}}, frames), std::invalid_argument);
 }
 
 TEST_F(RendererTest, RowsComeOutTopDown) {
