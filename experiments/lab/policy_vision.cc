@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <stdexcept>
 
 #include <opencv2/imgproc.hpp>
@@ -81,11 +82,42 @@ PolicyVisionConfig readPolicyVision(const Params& p) {
   c.classifier_path = p.has("classifier") ? p.path("classifier") : "";
   c.train_frames = static_cast<int>(p.integer("train_frames", 40, 1, 100000));
   c.detector = readDetectorOptions(p.section("detector"));
+  const Params region = p.section("region");
+  c.regions = region.boolean("enabled", true);
+  c.region_margin_px = region.number("margin_px", 6.0, 0.0, 1000.0);
+  c.region_min_px = static_cast<int>(region.integer("min_px", 24, 1, 100000));
   const Params video = p.section("video");
   c.video_file = video.string("file", "episode.mp4");
   c.video_trial = video.integer("trial", -1, -1);
   c.video_fps = video.number("fps", 30.0, 1.0, 1000.0);
   return c;
+}
+
+sim::PixelRect gateRegion(const vision::Camera& camera, const Eigen::Vector3d& mean_W,
+                          const Eigen::Matrix3d& cov_W, double gate_chi2, double ball_radius_m,
+                          double margin_px, int min_px) {
+  const std::optional<Eigen::Vector2d> uv = camera.project(mean_W);
+  if (!uv || !uv->allFinite()) return {};
+  const vision::Matrix34d& P = camera.P();
+  const Eigen::Vector3d h = P.leftCols<3>() * mean_W + P.col(3);
+  // The Jacobian of (u, v) = (h_x / h_z, h_y / h_z) at the mean.
+  Eigen::Matrix<double, 2, 3> J;
+  J.row(0) = (P.block<1, 3>(0, 0) - uv->x() * P.block<1, 3>(2, 0)) / h.z();
+  J.row(1) = (P.block<1, 3>(1, 0) - uv->y() * P.block<1, 3>(2, 0)) / h.z();
+  const Eigen::Matrix2d cov_px = J * cov_W * J.transpose();
+  const double radius_px = camera.intrinsics().fy_px * ball_radius_m / camera.depth(mean_W);
+  // An axis-aligned box holds the ellipse x^T C^-1 x <= chi2 iff its half-sides are
+  // sqrt(chi2 C_ii). Capped so that a diverged forecast gives the whole image, not an overflow.
+  constexpr double kMaxHalfPx = 1e5;
+  auto half = [&](int axis) {
+    const double h_px = std::sqrt(gate_chi2 * std::max(0.0, cov_px(axis, axis))) + radius_px + margin_px;
+    return std::isfinite(h_px) ? std::clamp(h_px, 0.5 * min_px, kMaxHalfPx) : kMaxHalfPx;
+  };
+  const double half_u = half(0), half_v = half(1);
+  const int left = static_cast<int>(std::floor(uv->x() - half_u));
+  const int top = static_cast<int>(std::floor(uv->y() - half_v));
+  return sim::PixelRect{left, top, static_cast<int>(std::ceil(uv->x() + half_u)) - left + 1,
+                        static_cast<int>(std::ceil(uv->y() + half_v)) - top + 1};
 }
 
 PolicyVision::PolicyVision(PolicyVisionConfig config) : config_(std::move(config)) {}
@@ -115,6 +147,8 @@ struct VisionObserver::Cameras {
   std::vector<vision::Observation> observations;
   std::unique_ptr<sim::Renderer> renderer;
   std::vector<sim::CameraImage> frames;
+  std::vector<sim::PixelRect> regions;
+  double ball_radius_m = 0.02;
   std::unique_ptr<vision::BallDetector> detector;
   cv::Mat rgb;
   cv::VideoWriter video;
@@ -129,8 +163,8 @@ VisionObserver::VisionObserver(const PolicyVision& vision, std::uint64_t seed,
   TTLAB_CHECK(c.mode != VisionMode::kRendered || vision_.prepared(), "VisionObserver",
               "rendered vision needs PolicyVision::prepare() (the detector) first");
   if (c.mode != VisionMode::kTruthNoise && c.track) {
-    tracker_ = std::make_unique<BallTracker>(std::make_shared<const PhysicsForecaster>(),
-                                             c.tracker);
+    forecaster_ = std::make_shared<const PhysicsForecaster>();
+    tracker_ = std::make_unique<BallTracker>(forecaster_, c.tracker);
   }
 }
 
@@ -193,12 +227,15 @@ BallObservation VisionObserver::consensusFrame(const sim::CameraFrame& frame, co
     }
   }
   if (cams.renderer) {
-    cams.renderer->render(const_cast<mjData*>(world.data()), cams.frames);
+    renderFrame(world, frame.t_s);
     for (int i = 0; i < static_cast<int>(cams.frames.size()); ++i) {
-      if (c.mode != VisionMode::kRendered) continue;
       const sim::RgbImage& im = cams.frames[i].image;
+      if (c.mode != VisionMode::kRendered || im.rgb.empty()) continue;
       const cv::Mat view(im.height_px, im.width_px, CV_8UC3, const_cast<std::uint8_t*>(im.rgb.data()));
-      if (const auto r = cams.detector->detect(view)) cams.observations.push_back({i, r->u_px, r->v_px});
+      if (const auto r = cams.detector->detect(view)) {
+        const sim::PixelRect& at = cams.frames[i].region;
+        cams.observations.push_back({i, r->u_px + at.left_px, r->v_px + at.top_px});
+      }
     }
   }
   vision::consensusTriangulate(*cams.model, cams.observations, c.consensus, &cams.workspace,
@@ -235,6 +272,41 @@ BallObservation VisionObserver::consensusFrame(const sim::CameraFrame& frame, co
   return o;
 }
 
+bool VisionObserver::setGateRegions(double t_s) {
+  const PolicyVisionConfig& c = vision_.config();
+  Cameras& cams = *cameras_;
+  if (c.mode != VisionMode::kRendered || !c.regions || !tracker_ || !tracker_->tracking() ||
+      cams.video.isOpened()) {
+    return false;
+  }
+  // The tracker's own gating forecast for this frame (BallTracker::update).
+  const ForecastGrid grid{t_s, 1.0, 1};
+  const BallForecast f = forecaster_->forecast(tracker_->trajectory(), grid, 0, region_rng_);
+  const Eigen::Matrix3d S = f.cov_WBall_m2[0] + c.tracker.noise_std_m * c.tracker.noise_std_m *
+                                                    Eigen::Matrix3d::Identity();
+  cams.regions.resize(cams.rig.cameras.size());
+  for (std::size_t i = 0; i < cams.rig.cameras.size(); ++i) {
+    cams.regions[i] = gateRegion(cams.rig.cameras[i], f.mean_WBall_m[0], S, c.tracker.gate_chi2,
+                                 cams.ball_radius_m, c.region_margin_px, c.region_min_px);
+  }
+  return true;
+}
+
+void VisionObserver::renderFrame(const sim::World& world, double t_s) {
+  Cameras& cams = *cameras_;
+  mjData* data = const_cast<mjData*>(world.data());
+  if (setGateRegions(t_s)) {
+    cams.renderer->renderRegions(data, cams.regions, cams.frames);
+    ++region_frames_;
+  } else {
+    cams.renderer->render(data, cams.frames);
+    ++full_frames_;
+  }
+  for (const sim::CameraImage& f : cams.frames) {
+    rendered_pixels_ += static_cast<double>(f.image.width_px) * f.image.height_px;
+  }
+}
+
 void VisionObserver::track(const BallObservation& z, const Eigen::Vector3d& truth_W,
                            double now_s) {
   const double available_s = now_s + vision_.config().latency_s;
@@ -243,6 +315,18 @@ void VisionObserver::track(const BallObservation& z, const Eigen::Vector3d& trut
     return;
   }
   const BallTracker::Decision d = tracker_->update(z, rng_);
+  if (was_tracking_ && !tracker_->tracking()) {
+    ++losses_;
+    frames_since_loss_ = 0;
+  } else if (frames_since_loss_ >= 0) {
+    ++frames_since_loss_;
+    if (d == BallTracker::Decision::kStarted) {
+      ++reacquisitions_;
+      reacquire_frames_ += frames_since_loss_;
+      frames_since_loss_ = -1;
+    }
+  }
+  was_tracking_ = tracker_->tracking();
   if (d == BallTracker::Decision::kAccepted) {
     release(z, truth_W, available_s);
     return;
@@ -303,6 +387,7 @@ void VisionObserver::onFrame(const sim::CameraFrame& frame, const sim::World& wo
           cam.name, sim::projectionMatrix(cam), cam.width_px, cam.height_px));
     }
     cameras_->model = std::make_unique<vision::ConsensusModel>(cameras_->rig);
+    cameras_->ball_radius_m = world.ballParams().radius_m;
     cameras_->workspace.reserve(2 * static_cast<int>(cameras_->rig.cameras.size()));
     if (c.mode == VisionMode::kRendered || !video_path_.empty()) {
       cameras_->renderer = std::make_unique<sim::Renderer>(world.model(), render_options);

@@ -15,6 +15,13 @@
 //   rendered     every camera is rendered with OSMesa (sim/renderer.h) at the frame; the trained
 //                5x5 unit + Algorithm 6 (vision/ball_detector.h) report at most one ball pixel per
 //                image; the same consensus.
+// Tracked regions (rendered mode, `region.enabled`): while the tracker holds a flight, each camera
+// renders and searches only the rectangle where a position its gate would accept can appear: the
+// bounding box of the gate ellipse (z - m)^T S^-1 (z - m) <= gate_chi2, S = forecast covariance +
+// noise_std_m^2 I, projected through the camera's Jacobian at the forecast mean m, widened by the
+// ball's image radius and margin_px (the detector's 5x5 window and the up-to-one-step lag of the
+// rendered state), at least min_px wide and high. A camera whose rectangle misses its image
+// renders nothing. Full frames at acquisition (bootstrap) and after a loss.
 // In geometric and rendered mode the consensus points then pass core/ball/ball_tracker.h (gating by a
 // physics forecaster; `track: false` switches it off). The tracker holds frames while it
 // bootstraps a flight and releases them, in time order, when the track starts (positions it
@@ -38,10 +45,13 @@
 
 #include "core/forecast/ball_forecaster.h"
 #include "core/ball/ball_tracker.h"
+#include "core/forecast/physics_forecaster.h"
 #include "policies/ball_observer.h"
 #include "sim/camera_clock.h"
+#include "sim/renderer.h"
 #include "vision/ball_classifier.h"
 #include "vision/ball_detector.h"
+#include "vision/camera.h"
 #include "vision/consensus.h"
 
 namespace ttlab::sim {
@@ -80,6 +90,10 @@ struct PolicyVisionConfig {
   std::string classifier_path;
   int train_frames = 40;
   vision::DetectorOptions detector;
+  // rendered: tracked regions (see the top of this file)
+  bool regions = true;
+  double region_margin_px = 6.0;
+  int region_min_px = 24;
   // an MP4 of trial `video_trial` (-1: none) into the run's output directory
   std::string video_file = "episode.mp4";
   std::int64_t video_trial = -1;
@@ -90,6 +104,14 @@ struct PolicyVisionConfig {
 // ignored, not an error), so that `--set params.vision.mode=...` works on any config.
 PolicyVisionConfig readPolicyVision(const Params& vision);
 const char* visionModeName(VisionMode mode);
+
+// The rectangle of `camera`'s image (pixels, row 0 on top) where the gate ellipse of a forecast
+// N(mean_W, cov_W) (cov_W already including the measurement noise) can appear, widened by the
+// image radius of a ball of `ball_radius_m` and `margin_px`, at least `min_px` wide and high;
+// empty if the mean is not in front of the camera. Not clipped to the image.
+sim::PixelRect gateRegion(const vision::Camera& camera, const Eigen::Vector3d& mean_W,
+                          const Eigen::Matrix3d& cov_W, double gate_chi2, double ball_radius_m,
+                          double margin_px, int min_px);
 
 // What all observers of one cell share: the configuration and, in rendered mode, the detector.
 class PolicyVision {
@@ -131,6 +153,16 @@ class VisionObserver final : public policies::BallObserver {
   double meanErrorM() const { return positions_ > 0 ? error_sum_m_ / positions_ : 0.0; }
   // Released positions more than 10 cm from the truth (what the tracker must keep out).
   int grossErrors() const { return gross_; }
+  // Rendered mode: frames rendered as tracked regions / as full frames, and the pixels rendered
+  // (all cameras).
+  int regionFrames() const { return region_frames_; }
+  int fullFrames() const { return full_frames_; }
+  double renderedPixels() const { return rendered_pixels_; }
+  // Track losses (the tracker gave a flight up) and, over the losses followed by a new track in
+  // this episode, the frames from the loss to the restart (re-acquisition).
+  int trackLosses() const { return losses_; }
+  int reacquisitions() const { return reacquisitions_; }
+  int reacquireFrames() const { return reacquire_frames_; }
 
  private:
   struct Pending {
@@ -144,6 +176,8 @@ class VisionObserver final : public policies::BallObserver {
   BallObservation consensusFrame(const sim::CameraFrame& frame, const sim::World& world,
                                  const Eigen::Vector3d& truth_W);
   void track(const BallObservation& candidate, const Eigen::Vector3d& truth_W, double now_s);
+  void renderFrame(const sim::World& world, double t_s);
+  bool setGateRegions(double t_s);
 
   const PolicyVision& vision_;
   std::mt19937_64 rng_;
@@ -158,6 +192,16 @@ class VisionObserver final : public policies::BallObserver {
   int positions_ = 0;
   int gross_ = 0;
   double error_sum_m_ = 0.0;
+  std::shared_ptr<const PhysicsForecaster> forecaster_;
+  std::mt19937_64 region_rng_{0};  // the region forecasts draw nothing; kept apart from rng_
+  int region_frames_ = 0;
+  int full_frames_ = 0;
+  double rendered_pixels_ = 0.0;
+  bool was_tracking_ = false;
+  int losses_ = 0;
+  int frames_since_loss_ = -1;  // -1: no loss waiting for a restart
+  int reacquisitions_ = 0;
+  int reacquire_frames_ = 0;
 };
 
 }  // namespace ttlab::experiments

@@ -3,7 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <vector>
 
@@ -21,6 +23,9 @@ struct Flight {
   int positions = 0;
   int gross = 0;
   double mean_error_m = 0.0;
+  int region_frames = 0;
+  int full_frames = 0;
+  double rendered_pixels = 0.0;
 };
 
 // One ordinary gun ball with the robot parked, observed through `config`; polled every step.
@@ -56,6 +61,9 @@ Flight observeOneBall(const PolicyVisionConfig& config, std::uint64_t seed,
   flight.positions = observer.positions();
   flight.gross = observer.grossErrors();
   flight.mean_error_m = observer.meanErrorM();
+  flight.region_frames = observer.regionFrames();
+  flight.full_frames = observer.fullFrames();
+  flight.rendered_pixels = observer.renderedPixels();
   return flight;
 }
 
@@ -135,6 +143,89 @@ TEST(PolicyVision, RenderedFramesWithTheTrainedDetectorTrackTheBall) {
   EXPECT_EQ(f.gross, 0);
   // The video exists and is not empty.
   EXPECT_GT(testing::slurp(video).size(), 10000u);
+}
+
+TEST(PolicyVision, GateRegionHoldsTheProjectedGateEllipsoid) {
+  // A ceiling camera 3 m above the point, a correlated 3D covariance: every point on the gate
+  // ellipsoid's surface must project inside the region shrunk by the ball's image radius and the
+  // margin. Tolerance 0.5 px: the region comes from the projection linearised at the mean, and the
+  // ellipsoid (+-12 cm at 3 m) bends the projection by well under that.
+  const vision::Camera camera(
+      "c", vision::Intrinsics::fromFovy(0.8, 640, 480),
+      vision::lookAt(Eigen::Vector3d(1.0, -2.0, 4.0), Eigen::Vector3d(0.0, 0.0, 1.0)));
+  const Eigen::Vector3d mean_W(0.2, -0.3, 1.2);
+  Eigen::Matrix3d cov_W;
+  cov_W << 4e-4, 1e-4, 0.0, 1e-4, 2e-4, -5e-5, 0.0, -5e-5, 9e-4;
+  const double chi2 = 16.27, radius_m = 0.02, margin_px = 3.0;
+  const sim::PixelRect r = gateRegion(camera, mean_W, cov_W, chi2, radius_m, margin_px, 4);
+  ASSERT_FALSE(r.empty());
+  const double radius_px = camera.intrinsics().fy_px * radius_m / camera.depth(mean_W);
+  const Eigen::Matrix3d L = cov_W.llt().matrixL();
+  double max_u = -1e9, min_u = 1e9, max_v = -1e9, min_v = 1e9;
+  for (int i = 0; i < 40; ++i) {
+    for (int j = 0; j <= 20; ++j) {
+      const double theta = M_PI * j / 20.0, phi = 2.0 * M_PI * i / 40.0;
+      const Eigen::Vector3d unit(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi),
+                                 std::cos(theta));
+      const Eigen::Vector2d uv = *camera.project(mean_W + std::sqrt(chi2) * (L * unit));
+      max_u = std::max(max_u, uv.x());
+      min_u = std::min(min_u, uv.x());
+      max_v = std::max(max_v, uv.y());
+      min_v = std::min(min_v, uv.y());
+    }
+  }
+  const double inner = radius_px + margin_px;
+  EXPECT_GE(min_u - inner, r.left_px - 0.5);
+  EXPECT_LE(max_u + inner, r.left_px + r.width_px - 1 + 0.5);
+  EXPECT_GE(min_v - inner, r.top_px - 0.5);
+  EXPECT_LE(max_v + inner, r.top_px + r.height_px - 1 + 0.5);
+  // And it is the box of that ellipsoid, not the whole image: within 2 px (rounding to whole
+  // pixels plus the linearisation) on each side.
+  EXPECT_LE(min_u - inner, r.left_px + 2.0);
+  EXPECT_GE(max_v + inner, r.top_px + r.height_px - 1 - 2.0);
+  // A mean behind the camera gives no region; min_px bounds the size from below.
+  EXPECT_TRUE(gateRegion(camera, Eigen::Vector3d(2.0, -4.0, 7.0), cov_W, chi2, radius_m, 0.0, 4).empty());
+  const sim::PixelRect small =
+      gateRegion(camera, mean_W, Eigen::Matrix3d::Zero(), chi2, 0.0, 0.0, 30);
+  EXPECT_GE(small.width_px, 30);
+  EXPECT_GE(small.height_px, 30);
+}
+
+TEST(PolicyVision, TrackedRegionsSeeWhatFullFramesSee) {
+  // The same flight and seed through full frames and through tracked regions: the regions must
+  // render far fewer pixels and still give the same positions. Tolerances: the region path may
+  // miss at most 2 of the full path's positions (a false detection elsewhere in a full image can
+  // win the arg-max over a weak ball; inside a region it cannot), positions present in both agree
+  // within 1 mm (the same detector on the same pixels; an edge pixel flip moves a ~5 px blob's
+  // centroid by < 0.2 px, ~1 mm at 3 m).
+  PolicyVisionConfig full;
+  full.mode = VisionMode::kRendered;
+  full.train_frames = 20;
+  full.regions = false;
+  PolicyVisionConfig regions = full;
+  regions.regions = true;
+  const Flight a = observeOneBall(full, 6);
+  const Flight b = observeOneBall(regions, 6);
+  EXPECT_EQ(a.region_frames, 0);
+  EXPECT_GT(b.region_frames, b.frames / 2);
+  EXPECT_EQ(b.region_frames + b.full_frames, b.frames);
+  EXPECT_LT(b.rendered_pixels, 0.5 * a.rendered_pixels);
+  EXPECT_GE(b.positions, a.positions - 2);
+  EXPECT_EQ(b.gross, 0);
+  ASSERT_EQ(a.released.size(), b.released.size());
+  double max_difference_m = 0.0;
+  for (std::size_t i = 0; i < a.released.size(); ++i) {
+    EXPECT_EQ(a.released[i].t_s, b.released[i].t_s);
+    if (a.released[i].valid() && b.released[i].valid()) {
+      max_difference_m = std::max(max_difference_m,
+                                  (a.released[i].p_WBall_m - b.released[i].p_WBall_m).norm());
+    }
+  }
+  EXPECT_LT(max_difference_m, 0.001);
+  RecordProperty("region_vs_full_max_position_difference_m", std::to_string(max_difference_m));
+  std::printf("regions: %d region frames of %d, pixels %.3g vs %.3g, positions %d vs %d, max diff %.2e m\n",
+              b.region_frames, b.frames, b.rendered_pixels, a.rendered_pixels, b.positions,
+              a.positions, max_difference_m);
 }
 
 }  // namespace
