@@ -171,7 +171,7 @@ target_link_libraries(ttlab PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,ttlab_runners>
 set(ttlab_bench_links_forecast_bench ttlab_nn)
 set(ttlab_bench_links_policy_bench ttlab_lab)
 set(ttlab_bench_links_promp_bench ttlab_lab)
-set(ttlab_bench_links_render_bench ttlab_sim)
+set(ttlab_bench_links_render_bench ttlab_sim ttlab_vision)
 set(ttlab_bench_links_sim_bench ttlab_sim)
 set(ttlab_bench_links_vision_bench ttlab_vision)
 file(GLOB bench_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/experiments/bench/*_bench.cc)

@@ -10,9 +10,20 @@
 // decoder samples per forecast; trained here on 200 recorded flights for 20 epochs: the cost of a
 // forecast does not depend on how well the weights are trained, and a short training keeps the
 // set-up under a minute).
+//
+// BM_VisionEpisode/<regions>: the rendered vision path of the policy loop (experiments/lab/
+// policy_vision.h) over whole gun-ball episodes (1.2 s, robot parked so every episode is the same
+// work): physics steps, the 4 ceiling cameras rendered at 180 Hz, the detector, consensus and the
+// tracker; regions 0 = full frames, 1 = tracked regions. Counters: realtime_x = simulated s /
+// wall s, images_per_s (camera images, 720 per simulated second), the share of frames rendered as
+// regions, the mean pixels per camera image, process CPU per simulated second, and the tracker's
+// losses per episode and mean frames from a loss to the next track (-1: none re-acquired; the
+// ball leaves the cameras' play volume at the end of an episode). The planning cycle is
+// BM_ReplanCycle's.
 #include <benchmark/benchmark.h>
 
 #include <array>
+#include <ctime>
 #include <memory>
 #include <random>
 #include <vector>
@@ -23,6 +34,9 @@
 #include "policies/promp_policy.h"
 #include "experiments/lab/policy_forecasters.h"
 #include "policies/teacher_policy.h"
+#include "core/random.h"
+#include "experiments/lab/policy_vision.h"
+#include "sim/episode.h"
 
 namespace ttlab {
 namespace {
@@ -109,6 +123,69 @@ void BM_ReplanCycle(benchmark::State& state) {
   if (!policy.plan().valid) state.SkipWithError("no valid plan");
 }
 BENCHMARK(BM_ReplanCycle)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
+
+// CPU time of the whole process, including llvmpipe's rasterizer threads.
+double processCpuSeconds() {
+  timespec now;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &now);
+  return now.tv_sec + 1e-9 * now.tv_nsec;
+}
+
+const experiments::PolicyVision& renderedVision(bool regions) {
+  auto make = [](bool with_regions) {
+    experiments::PolicyVisionConfig config;
+    config.mode = experiments::VisionMode::kRendered;
+    config.train_frames = 20;
+    config.regions = with_regions;
+    auto vision = std::make_unique<experiments::PolicyVision>(config);
+    std::mt19937_64 rng = makeRng(5, {});
+    vision->prepare(rng);
+    return vision;
+  };
+  static const std::unique_ptr<experiments::PolicyVision> full = make(false), tracked = make(true);
+  return regions ? *tracked : *full;
+}
+
+void BM_VisionEpisode(benchmark::State& state) {
+  const experiments::PolicyVision& vision = renderedVision(state.range(0) == 1);
+  sim::EpisodeConfig config;
+  config.park_robot = true;
+  config.max_duration_s = 1.2;
+  config.run_full_duration = true;
+  double simulated_s = 0.0, frames = 0.0, region_frames = 0.0, pixels = 0.0, positions = 0.0;
+  double losses = 0.0, reacquisitions = 0.0, reacquire_frames = 0.0;
+  std::uint64_t seed = 0;
+  const double cpu_start_s = processCpuSeconds();
+  for (auto _ : state) {
+    sim::Episode episode(config);
+    std::mt19937_64 rng = makeRng(7, {seed++ % 4});
+    episode.reset(rng);
+    experiments::VisionObserver observer(vision, rng());
+    episode.setFrameCallback(
+        [&](const sim::CameraFrame& f, const sim::World& w) { observer.onFrame(f, w); });
+    while (episode.step()) observer.setNow(episode.world().time());
+    simulated_s += episode.world().time();
+    frames += observer.frames();
+    region_frames += observer.regionFrames();
+    pixels += observer.renderedPixels();
+    positions += observer.positions();
+    losses += observer.trackLosses();
+    reacquisitions += observer.reacquisitions();
+    reacquire_frames += observer.reacquireFrames();
+  }
+  const double cpu_s = processCpuSeconds() - cpu_start_s;
+  state.counters["realtime_x"] = benchmark::Counter(simulated_s, benchmark::Counter::kIsRate);
+  state.counters["images_per_s"] = benchmark::Counter(4.0 * frames, benchmark::Counter::kIsRate);
+  state.counters["region_share"] = region_frames / frames;
+  state.counters["px_per_image"] = pixels / (4.0 * frames);
+  state.counters["position_share"] = positions / frames;
+  // Process CPU (all threads, llvmpipe's too): meaningful when other jobs share the cores.
+  state.counters["realtime_x_per_cpu"] = simulated_s / cpu_s;
+  state.counters["images_per_cpu_s"] = 4.0 * frames / cpu_s;
+  state.counters["losses_per_episode"] = losses / static_cast<double>(state.iterations());
+  state.counters["reacquire_frames_mean"] = reacquisitions > 0 ? reacquire_frames / reacquisitions : -1.0;
+}
+BENCHMARK(BM_VisionEpisode)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace ttlab

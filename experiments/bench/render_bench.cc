@@ -8,6 +8,14 @@
 // jobs share the cores. LP_NUM_THREADS (llvmpipe's rasterizer threads) is read from the environment when the
 // first context is made, so compare it by running the binary twice.
 //
+// Tracked regions (Renderer::renderRegions): BM_RenderCamerasRegion/<side> renders every camera's
+// side x side pixels around the ball's projection (ball in flight over the table), against
+// BM_RenderCamerasFull at the same state; the /Detect variants add the ball detector (5x5 unit +
+// Algorithm 6, vision/ball_detector.h) on each image, the path of experiments/lab/policy_vision.h.
+// The tracker's gate regions are ~30-60 px in flight (policy_bench's BM_PolicyVisionEpisode
+// reports their mean). The detector's unit is trained on synthetic images (as vision_bench): its
+// cost per pixel does not depend on its weights.
+//
 // The scene is models/scene.xml with the default cameras.xml (another one via TTLAB_SCENE=path).
 #include <benchmark/benchmark.h>
 #include <mujoco/mujoco.h>
@@ -19,8 +27,15 @@
 #include <string>
 #include <vector>
 
+#include <opencv2/core.hpp>
+
+#include "core/random.h"
+#include "sim/camera_rig.h"
 #include "sim/renderer.h"
 #include "sim/world.h"
+#include "vision/ball_classifier.h"
+#include "vision/ball_detector.h"
+#include "vision/synthetic_images.h"
 
 namespace {
 
@@ -133,6 +148,97 @@ void BM_RenderCameras_ModelDetailShadowsMsaa4(benchmark::State& state) {
   renderCameras(state, options);
 }
 
+// The scene with the ball in flight over the table, and each camera's rectangle of `side_px`
+// around the ball's projection (side_px 0: the whole image).
+struct InFlight {
+  mjData* data = nullptr;
+  std::vector<ttlab::sim::PixelRect> regions;
+  InFlight(const mjModel* model, int side_px) {
+    data = mj_makeData(model);
+    if (model->nkey > 0) mj_resetDataKeyframe(model, data, 0);
+    const int joint = mj_name2id(model, mjOBJ_JOINT, "ball_free");
+    if (joint < 0) throw std::runtime_error("render_bench: the scene has no joint ball_free");
+    const Eigen::Vector3d p_WBall(0.2, 0.4, 1.1);
+    for (int k = 0; k < 3; ++k) data->qpos[model->jnt_qposadr[joint] + k] = p_WBall[k];
+    mj_forward(model, data);
+    for (const ttlab::sim::CameraModel& camera :
+         ttlab::sim::camerasFromModel(*model, *data, 640, 480)) {
+      const Eigen::Vector2d uv = ttlab::sim::projectPoint(camera, p_WBall);
+      regions.push_back(side_px > 0 ? ttlab::sim::PixelRect{static_cast<int>(uv.x()) - side_px / 2,
+                                                            static_cast<int>(uv.y()) - side_px / 2,
+                                                            side_px, side_px}
+                                    : ttlab::sim::PixelRect{0, 0, 640, 480});
+    }
+  }
+  ~InFlight() { mj_deleteData(data); }
+};
+
+const ttlab::vision::BallClassifier& syntheticClassifier() {
+  static const ttlab::vision::BallClassifier classifier = [] {
+    std::mt19937_64 rng = ttlab::makeRng(4, {1});
+    std::vector<ttlab::vision::LabelledImage> train;
+    for (int i = 0; i < 30; ++i) train.push_back(ttlab::vision::synthesizeBallImage({}, rng));
+    return ttlab::vision::trainBallClassifier(train, {}, rng, nullptr);
+  }();
+  return classifier;
+}
+
+// Region (side_px > 0) or full-frame rendering of every camera, optionally with detection.
+void renderInFlight(benchmark::State& state, int side_px, bool detect) {
+  Scene& lab = scene();
+  InFlight flight(lab.model, side_px);
+  ttlab::sim::Renderer renderer(lab.model, vga());
+  ttlab::vision::BallDetector detector(syntheticClassifier());
+  std::vector<ttlab::sim::CameraImage> frames;
+  int found = 0;
+  auto once = [&] {
+    if (side_px > 0) {
+      renderer.renderRegions(flight.data, flight.regions, frames);
+    } else {
+      renderer.render(flight.data, frames);
+    }
+    if (!detect) return;
+    for (const ttlab::sim::CameraImage& frame : frames) {
+      const ttlab::sim::RgbImage& im = frame.image;
+      if (im.rgb.empty()) continue;
+      const cv::Mat view(im.height_px, im.width_px, CV_8UC3, const_cast<std::uint8_t*>(im.rgb.data()));
+      found += detector.detect(view).has_value();
+    }
+  };
+  once();  // warm-up: first-use compilation of llvmpipe's shaders
+  found = 0;
+  const double cpu_start_s = processCpuSeconds();
+  for (auto _ : state) {
+    once();
+    benchmark::DoNotOptimize(frames.front().image.rgb.data());
+  }
+  const double cpu_s = processCpuSeconds() - cpu_start_s;
+  const double cameras = renderer.numCameras();
+  state.counters["images_per_s"] =
+      benchmark::Counter(cameras * state.iterations(), benchmark::Counter::kIsRate);
+  state.counters["realtime_x_180Hz"] =
+      benchmark::Counter(state.iterations() / 180.0, benchmark::Counter::kIsRate);
+  state.counters["images_per_cpu_s"] = cameras * state.iterations() / cpu_s;
+  if (detect) state.counters["detected_per_image"] = found / (cameras * state.iterations());
+  state.SetLabel(std::to_string(renderer.numCameras()) + " cameras " +
+                 (side_px > 0 ? std::to_string(side_px) + "x" + std::to_string(side_px) + " regions"
+                              : std::string("640x480")));
+}
+
+void BM_RenderCamerasFull(benchmark::State& state) { renderInFlight(state, 0, false); }
+void BM_RenderCamerasFullDetect(benchmark::State& state) { renderInFlight(state, 0, true); }
+void BM_RenderCamerasRegion(benchmark::State& state) {
+  renderInFlight(state, static_cast<int>(state.range(0)), false);
+}
+void BM_RenderCamerasRegionDetect(benchmark::State& state) {
+  renderInFlight(state, static_cast<int>(state.range(0)), true);
+}
+
+BENCHMARK(BM_RenderCamerasFull)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RenderCamerasFullDetect)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RenderCamerasRegion)->Arg(32)->Arg(64)->Arg(128)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RenderCamerasRegionDetect)
+    ->Arg(32)->Arg(64)->Arg(128)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_RenderCameras)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_RenderCameras_320x240)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_RenderCameras_Shadows)->Unit(benchmark::kMillisecond)->UseRealTime();
