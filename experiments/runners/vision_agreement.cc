@@ -16,6 +16,16 @@
 //            the 5x5 unit + Algorithm 6 per image (trained in prepare() on `train_frames` rendered
 //            frames from makeRng(train_seed) as table_3_1_rendered, or loaded from `classifier`),
 //            then consensus.
+//   rendered_region: as rendered, but each camera renders and searches only its tracked region
+//            (experiments/lab/policy_vision.h's gateRegion with the tracker's defaults: noise_std_m
+//            0.01, gate_chi2 16.27, and region.margin_px, region.min_px) around the gating
+//            forecast of the physics forecaster for this frame, from the flight's frames 0 .. k-1
+//            at 180 Hz as a tracker would hold them: the recorded positions + N(0,
+//            region.history_noise_m^2) per axis, drawn from makeRng(region.history_seed, {flight,
+//            frame}) so every trial sees the same history. The first bootstrap_frames (10)
+//            frames of a flight are full frames (acquisition). The forecast never loses the ball
+//            here, so this pipeline isolates what searching a region instead of the image
+//            changes; losing and re-acquiring a track is BM_VisionEpisode's (policy_bench).
 //   geometric: experiments/lab/forecast_vision.h with `vision.*` (by default the values meant for
 //            the forecasting experiments' spin dataset: 1.3 px noise, detection_outlier_prob
 //            0.05, detection_miss_prob 0.05, robust consensus with the play-volume gate). Its
@@ -31,12 +41,19 @@
 // experiments/lab/vision_rendered.h and the "visible" of vision/detection_sim.h); a report is an
 // inlier if it is within outlier_px of the projected truth (and the ball is in view), else an
 // outlier. hidden (rendered only) = in view but the line of sight to the centre is blocked by a
-// drawn geom (table, net, arm, gun). 3D: a position is gross if > gross_error_cm off.
+// drawn geom (table, net, arm, gun). in_region (rendered_region only) = in view and the true
+// centre lies in the camera's region. 3D: a position is gross if > gross_error_cm off.
 // Result row per pipeline: detection_rate = inlier reports / in-view camera-frames;
 // outlier_rate = outlier reports / camera-frames (the unit of GeometricVision's detection_outlier_prob);
 // inlier pixel error (distance to the projected truth): median, sd, and px_sigma_axis =
 // sqrt(mean(du^2 + dv^2) / 2), the per-axis Gaussian sigma it corresponds to (what pixel_noise_px is),
-// px_bias_{u,v}_px; position_rate = frames with a 3D position / frames; error_cm mean/sd/median
+// px_bias_{u,v}_px; region_miss_rate = in-view camera-frames with the ball outside the region /
+// in-view camera-frames (rendered_region; full frames count as in); px_per_image = mean pixels
+// rendered per camera image (rendered pipelines); reacquire: per camera, each time the ball
+// becomes visible again (in view and not hidden after a frame where it was hidden or out of view,
+// frames in trial order) the frames until the camera's next inlier report: reacquire_events,
+// reacquire_frames_mean (over the events re-detected within the flight, in 180 Hz frames) and
+// reacquire_censored (events never re-detected); position_rate = frames with a 3D position / frames; error_cm mean/sd/median
 // over non-gross positions; gross_rate = gross / positions. The geometric parameters that would
 // reproduce a row: fit_pixel_noise_px = px_sigma_axis, fit_detection_miss_prob = 1 - detection_rate -
 // outlier_rate and fit_detection_outlier_prob = outlier_rate / (detection_rate + outlier_rate), from
@@ -63,8 +80,12 @@
 #include "experiments/harness/experiment.h"
 #include "experiments/lab/forecast_vision.h"
 #include "experiments/harness/stats.h"
+#include "experiments/lab/policy_vision.h"
 #include "experiments/lab/vision_rendered.h"
 #include "core/random.h"
+#include "core/ball/ball_tracker.h"
+#include "core/forecast/physics_forecaster.h"
+#include "sim/renderer.h"
 #include "sim/world.h"
 #include "vision/ball_detector.h"
 #include "vision/consensus.h"
@@ -79,7 +100,7 @@ constexpr int kCameras = 4;  // the scene's ceiling cameras (models/cameras.xml)
 
 // Trial record layout: kFlight, kFrame, kValid, then per camera kPerCamera values, then 3D.
 enum Head { kFlight, kFrame, kValid, kHeadCount };
-enum PerCamera { kInView, kHidden, kReported, kInlier, kOutlier, kDu, kDv, kPerCamera };
+enum PerCamera { kInView, kHidden, kReported, kInlier, kOutlier, kDu, kDv, kInRegion, kPixels, kPerCamera };
 enum Tail { kPosition, kError, kGross, kTailCount };
 constexpr int kTailStart = kHeadCount + kCameras * kPerCamera;
 constexpr int kRecordSize = kTailStart + kTailCount;
@@ -121,7 +142,14 @@ Ratio clusterRatio(const std::vector<double>& a, const std::vector<double>& b, b
 class VisionAgreement final : public Experiment {
  public:
   explicit VisionAgreement(const Params& p) {
-    rendered_ = p.choice("pipeline", {"rendered", "geometric"}) == "rendered";
+    const std::string pipeline = p.choice("pipeline", {"rendered", "rendered_region", "geometric"});
+    rendered_ = pipeline != "geometric";
+    regions_ = pipeline == "rendered_region";
+    const Params region = p.section("region");
+    region_margin_px_ = region.number("margin_px", 6.0, 0.0, 1000.0);
+    region_min_px_ = static_cast<int>(region.integer("min_px", 24, 1, 100000));
+    history_noise_m_ = region.number("history_noise_m", 0.005, 0.0, 1.0);
+    history_seed_ = static_cast<std::uint64_t>(region.integer("history_seed", 1, 0));
     recorded_path_ = p.path("recorded");
     floor_z_m_ = p.number("floor_z_m", 0.1, -10.0, 10.0);
     first_flight_ = static_cast<int>(p.integer("first_flight", 0, 0, 10000000));
@@ -144,8 +172,8 @@ class VisionAgreement final : public Experiment {
 
   std::vector<MetricSpec> metrics() const override {
     std::vector<MetricSpec> m = {{"flight"}, {"frame"}, {"valid"}};
-    const char* names[kPerCamera] = {"in_view", "hidden", "reported", "inlier",
-                                     "outlier", "du_px",  "dv_px"};
+    const char* names[kPerCamera] = {"in_view", "hidden", "reported", "inlier",   "outlier",
+                                     "du_px",   "dv_px",  "in_region", "pixels"};
     for (int c = 0; c < kCameras; ++c) {
       for (const char* name : names) m.push_back({"cam" + std::to_string(c) + "_" + name});
     }
@@ -196,7 +224,7 @@ class VisionAgreement final : public Experiment {
     obs.clear();
     const std::mt19937_64 rng_before = rng;  // for the check against GeometricVision below
     if (rendered_) {
-      renderAndDetect(path, p_W, &r, &obs);
+      renderAndDetect(path, flight, frame, p_W, &r, &obs);
     } else {
       simulate(p_W, rng, &obs);
     }
@@ -267,7 +295,7 @@ class VisionAgreement final : public Experiment {
     };
     auto medianOf = [](const std::vector<double>& v) { return v.empty() ? kNaN : median(v); };
 
-    row.add("pipeline", std::string(rendered_ ? "rendered" : "geometric"));
+    row.add("pipeline", std::string(regions_ ? "rendered_region" : rendered_ ? "rendered" : "geometric"));
     row.add("flights", static_cast<double>(per_flight.size()));
     row.add("frames", total(sFrames));
     row.add("in_view_rate", total(sInView) / total(sCameraFrames));
@@ -282,6 +310,16 @@ class VisionAgreement final : public Experiment {
     row.add("px_sigma_axis", sigma_axis);
     row.add("px_bias_u_px", du_px.empty() ? kNaN : mean(du_px));
     row.add("px_bias_v_px", dv_px.empty() ? kNaN : mean(dv_px));
+    if (regions_) {
+      addRatio("region_miss_rate", sRegionMiss, sInView, true);
+    } else {
+      for (const char* suffix : {"", "_ci95_lo", "_ci95_hi"}) row.add(std::string("region_miss_rate") + suffix, kNaN);
+    }
+    row.add("px_per_image", rendered_ ? total(sPixels) / total(sCameraFrames) : kNaN);
+    const Reacquisition re = reacquisition(trials);
+    row.add("reacquire_events", static_cast<double>(re.events));
+    row.add("reacquire_frames_mean", re.detected > 0 ? re.frames_sum / re.detected : kNaN);
+    row.add("reacquire_censored", static_cast<double>(re.events - re.detected));
     addRatio("position_rate", sPositions, sFrames, true);
     addRatio("error_cm", sErrorSum, sNonGross, false);
     row.add("error_std_cm", orNaN(error_cm, stddev));
@@ -298,8 +336,49 @@ class VisionAgreement final : public Experiment {
   // non-gross errors.
   enum Sum {
     sFrames, sCameraFrames, sInView, sHidden, sInlier, sOutlier, sPositions, sGross,
-    sNonGross, sErrorSum, sCount
+    sNonGross, sErrorSum, sRegionMiss, sPixels, sCount
   };
+  struct Reacquisition {
+    int events = 0;    // a camera's view of the ball came back
+    int detected = 0;  // ... and the camera reported an inlier before the flight's end
+    double frames_sum = 0.0;
+  };
+
+  // Per flight and camera, in frame order (see the top of this file).
+  static Reacquisition reacquisition(const std::vector<TrialRecord>& trials) {
+    std::vector<const TrialRecord*> order;
+    for (const TrialRecord& t : trials) {
+      if (t[kValid] == 1.0) order.push_back(&t);
+    }
+    std::sort(order.begin(), order.end(), [](const TrialRecord* a, const TrialRecord* b) {
+      return std::make_pair((*a)[kFlight], (*a)[kFrame]) < std::make_pair((*b)[kFlight], (*b)[kFrame]);
+    });
+    Reacquisition out;
+    for (int c = 0; c < kCameras; ++c) {
+      double flight = kNaN, since_frame = kNaN;
+      bool was_visible = true;  // the first frame of a flight starts no event
+      for (const TrialRecord* t : order) {
+        const TrialRecord& r = *t;
+        if (r[kFlight] != flight) {
+          flight = r[kFlight];
+          since_frame = kNaN;
+          was_visible = true;
+        }
+        const bool visible = r[cameraIndex(c, kInView)] == 1.0 && r[cameraIndex(c, kHidden)] != 1.0;
+        if (visible && !was_visible && !std::isfinite(since_frame)) {
+          ++out.events;
+          since_frame = r[kFrame];
+        }
+        if (std::isfinite(since_frame) && r[cameraIndex(c, kInlier)] == 1.0) {
+          ++out.detected;
+          out.frames_sum += r[kFrame] - since_frame;
+          since_frame = kNaN;
+        }
+        was_visible = visible;
+      }
+    }
+    return out;
+  }
   struct AgreementSums {
     std::map<int, std::vector<double>> per_flight;  // flight -> Sum-indexed sums
     std::vector<double> radial_px, du_px, dv_px, error_cm;
@@ -317,6 +396,8 @@ class VisionAgreement final : public Experiment {
         const bool in_view = t[cameraIndex(c, kInView)] == 1.0;
         s[sInView] += in_view;
         s[sHidden] += in_view && t[cameraIndex(c, kHidden)] == 1.0;
+        s[sRegionMiss] += in_view && t[cameraIndex(c, kInRegion)] == 0.0;
+        if (std::isfinite(t[cameraIndex(c, kPixels)])) s[sPixels] += t[cameraIndex(c, kPixels)];
         if (t[cameraIndex(c, kReported)] == 1.0) {
           s[sInlier] += t[cameraIndex(c, kInlier)];
           s[sOutlier] += t[cameraIndex(c, kOutlier)];
@@ -342,11 +423,44 @@ class VisionAgreement final : public Experiment {
     return out;
   }
 
-  // The scene as recorded, rendered, and the detector's report per camera; marks hidden views.
-  void renderAndDetect(const std::vector<Eigen::Vector3d>& path, const Eigen::Vector3d& p_W,
-                       TrialRecord* r, std::vector<vision::Observation>* obs) const {
+  // The tracked regions of frame `frame` (see the top of this file).
+  void trackedRegions(const std::vector<Eigen::Vector3d>& path, std::int64_t flight,
+                      std::int64_t frame, double ball_radius_m,
+                      std::vector<sim::PixelRect>* regions) const {
+    thread_local std::vector<BallObservation> history;
+    history.clear();
+    for (std::int64_t j = 0; j < frame; ++j) {
+      BallObservation o;
+      o.t_s = static_cast<double>(j) * kFrameDt_s;
+      o.p_WBall_m = path[static_cast<std::size_t>(j)];
+      if (history_noise_m_ > 0.0) {
+        std::mt19937_64 g = makeRng(history_seed_, {static_cast<std::uint64_t>(flight),
+                                                    static_cast<std::uint64_t>(j)});
+        std::normal_distribution<double> n(0.0, history_noise_m_);
+        for (int k = 0; k < 3; ++k) o.p_WBall_m[k] += n(g);
+      }
+      history.push_back(o);
+    }
+    std::mt19937_64 unused(0);  // the physics forecast draws nothing without samples
+    const BallForecast f = forecaster_.forecast(
+        history, ForecastGrid{static_cast<double>(frame) * kFrameDt_s, 1.0, 1}, 0, unused);
+    const Eigen::Matrix3d S = f.cov_WBall_m2[0] + tracker_.noise_std_m * tracker_.noise_std_m *
+                                                      Eigen::Matrix3d::Identity();
+    regions->resize(kCameras);
+    for (int c = 0; c < kCameras; ++c) {
+      (*regions)[c] = gateRegion(rig_.cameras[c], f.mean_WBall_m[0], S, tracker_.gate_chi2,
+                                 ball_radius_m, region_margin_px_, region_min_px_);
+    }
+  }
+
+  // The scene as recorded, rendered (whole or tracked regions), and the detector's report per
+  // camera; marks hidden views and whether the ball lies in the camera's region.
+  void renderAndDetect(const std::vector<Eigen::Vector3d>& path, std::int64_t flight,
+                       std::int64_t frame, const Eigen::Vector3d& p_W, TrialRecord* r,
+                       std::vector<vision::Observation>* obs) const {
     thread_local std::unique_ptr<RenderedLab> lab;
-    thread_local std::vector<cv::Mat> images;
+    thread_local std::vector<sim::CameraImage> frames;
+    thread_local std::vector<sim::PixelRect> regions;
     if (!lab) lab = std::make_unique<RenderedLab>();
     sim::World& world = lab->world();
     world.resetHome();
@@ -360,13 +474,20 @@ class VisionAgreement final : public Experiment {
     ball.p_W = p_W;
     world.setBall(ball);
     world.forward();
-    lab->renderCurrent(&images);
+    const bool use_regions = regions_ && frame >= tracker_.bootstrap_frames;
+    if (use_regions) {
+      trackedRegions(path, flight, frame, world.ballParams().radius_m, &regions);
+      lab->renderer().renderRegions(world.data(), regions, frames);
+    } else {
+      lab->renderer().render(world.data(), frames);
+    }
 
     const mjModel* m = world.model();
     const mjtByte drawn_groups[mjNGROUP] = {1, 1, 1, 0, 0, 0};  // what the renderer shows
     const int ball_body = m->geom_bodyid[world.ballGeom()];
     vision::BallDetector detector(classifier_, detector_options_);
     for (int c = 0; c < kCameras; ++c) {
+      const sim::PixelRect& at = frames[c].region;
       const auto uv = rig_.cameras[c].project(p_W);
       if (uv && rig_.cameras[c].isInImage(*uv)) {
         const Eigen::Vector3d c_W = rig_.cameras[c].centre_W();
@@ -374,9 +495,19 @@ class VisionAgreement final : public Experiment {
         int geom = -1;
         mj_ray(m, world.data(), c_W.data(), ray_W.data(), drawn_groups, 1, -1, &geom);
         (*r)[cameraIndex(c, kHidden)] = geom >= 0 && m->geom_bodyid[geom] != ball_body;
+        if (regions_) {
+          // Pixel centres are at integer coordinates (vision/camera.h).
+          (*r)[cameraIndex(c, kInRegion)] =
+              uv->x() >= at.left_px - 0.5 && uv->x() < at.left_px + at.width_px - 0.5 &&
+              uv->y() >= at.top_px - 0.5 && uv->y() < at.top_px + at.height_px - 0.5;
+        }
       }
-      if (const auto found = detector.detect(images[c])) {
-        obs->push_back({c, found->u_px, found->v_px});
+      const sim::RgbImage& im = frames[c].image;
+      (*r)[cameraIndex(c, kPixels)] = static_cast<double>(im.width_px) * im.height_px;
+      if (im.rgb.empty()) continue;
+      const cv::Mat view(im.height_px, im.width_px, CV_8UC3, const_cast<std::uint8_t*>(im.rgb.data()));
+      if (const auto found = detector.detect(view)) {
+        obs->push_back({c, found->u_px + at.left_px, found->v_px + at.top_px});
       }
     }
   }
@@ -394,6 +525,13 @@ class VisionAgreement final : public Experiment {
   }
 
   bool rendered_ = true;
+  bool regions_ = false;
+  double region_margin_px_ = 6.0;
+  int region_min_px_ = 24;
+  double history_noise_m_ = 0.005;
+  std::uint64_t history_seed_ = 1;
+  BallTrackerConfig tracker_;  // the tracker's defaults: its gate sizes the regions
+  PhysicsForecaster forecaster_;
   std::string recorded_path_;
   double floor_z_m_ = 0.1;
   int first_flight_ = 0;

@@ -70,11 +70,14 @@ TEST(VisionAgreementTest, GeometricRecoversItsParametersAndRenderedShowsTheDetec
   ASSERT_EQ(trained.code, 0) << trained.output;
   // Every third frame of 270 slots: 90 per flight, 2 flights (~140 frames with the ball before
   // the floor, ~560 rendered images).
-  const RunSummary s = run(dataset, dir / "ball.txt", dir / "out", 180, "[rendered, geometric]", 2);
-  ASSERT_EQ(s.rows.size(), 2u);
+  const RunSummary s =
+      run(dataset, dir / "ball.txt", dir / "out", 180, "[rendered, rendered_region, geometric]", 2);
+  ASSERT_EQ(s.rows.size(), 3u);
   const ResultRow& rendered = s.rows[0];
-  const ResultRow& geometric = s.rows[1];
+  const ResultRow& region = s.rows[1];
+  const ResultRow& geometric = s.rows[2];
   ASSERT_EQ(testing::columnText(rendered, "pipeline"), "rendered");
+  ASSERT_EQ(testing::columnText(region, "pipeline"), "rendered_region");
   ASSERT_EQ(testing::columnText(geometric, "pipeline"), "geometric");
   using testing::columnNumber;
   // Same flights and frames, same cameras.
@@ -117,6 +120,26 @@ TEST(VisionAgreementTest, GeometricRecoversItsParametersAndRenderedShowsTheDetec
     EXPECT_GE(columnNumber(*row, "position_rate_ci95_hi"), columnNumber(*row, "position_rate"));
   }
   EXPECT_LT(columnNumber(rendered, "error_median_cm"), columnNumber(geometric, "error_median_cm"));
+
+  // Tracked regions lose nothing: the same frames, the ball inside the region in nearly every
+  // in-view camera-frame, the detection rate inside the full path's 95% interval, no more
+  // outliers (a region can only remove false detections elsewhere in the image) and the same
+  // pixel and 3D errors within 0.1 px and 0.2 cm (identical detections give identical numbers;
+  // these bounds leave room for a few frames where the full image's arg-max was elsewhere).
+  // Regions render a small part of the pixels.
+  EXPECT_EQ(columnNumber(region, "frames"), columnNumber(rendered, "frames"));
+  EXPECT_LT(columnNumber(region, "region_miss_rate"), 0.02);
+  EXPECT_TRUE(std::isnan(columnNumber(rendered, "region_miss_rate")));
+  EXPECT_GE(columnNumber(region, "detection_rate"), columnNumber(rendered, "detection_rate_ci95_lo"));
+  EXPECT_LE(columnNumber(region, "detection_rate"), columnNumber(rendered, "detection_rate_ci95_hi"));
+  EXPECT_LE(columnNumber(region, "outlier_rate"), columnNumber(rendered, "outlier_rate"));
+  EXPECT_NEAR(columnNumber(region, "px_error_median"), columnNumber(rendered, "px_error_median"), 0.1);
+  EXPECT_NEAR(columnNumber(region, "error_median_cm"), columnNumber(rendered, "error_median_cm"), 0.2);
+  EXPECT_LT(columnNumber(region, "px_per_image"), 0.25 * columnNumber(rendered, "px_per_image"));
+  EXPECT_EQ(columnNumber(rendered, "px_per_image"), 640.0 * 480.0);
+  // Re-acquisition is counted per camera; both rendered paths see the same events (the same
+  // frames, hidden and out-of-view marks).
+  EXPECT_EQ(columnNumber(region, "reacquire_events"), columnNumber(rendered, "reacquire_events"));
 
   // Thread count: the first 30 rendered frames again on one thread (one OSMesa context instead
   // of two) give the same per-frame records, digit for digit.
