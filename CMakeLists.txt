@@ -84,10 +84,16 @@ find_package(Torch REQUIRED)
 # always installed; we render with OSMesa, so we import libmujoco directly.
 find_library(MUJOCO_LIBRARY NAMES mujoco REQUIRED)
 find_path(MUJOCO_INCLUDE_DIR NAMES mujoco/mujoco.h REQUIRED)
-find_library(OSMESA_LIBRARY NAMES OSMesa REQUIRED)
+# sim/renderer.h: OSMesa by default; TTLAB_RENDER_EGL=ON renders through an EGL context instead.
+option(TTLAB_RENDER_EGL "Render with an EGL context (a GPU's driver) instead of OSMesa" OFF)
+if(TTLAB_RENDER_EGL)
+  find_library(GL_CONTEXT_LIBRARY NAMES EGL REQUIRED)
+else()
+  find_library(GL_CONTEXT_LIBRARY NAMES OSMesa REQUIRED)
+endif()
 add_library(ttlab_mujoco INTERFACE)
 target_include_directories(ttlab_mujoco SYSTEM INTERFACE ${MUJOCO_INCLUDE_DIR})
-target_link_libraries(ttlab_mujoco INTERFACE ${MUJOCO_LIBRARY} ${OSMESA_LIBRARY})
+target_link_libraries(ttlab_mujoco INTERFACE ${MUJOCO_LIBRARY} ${GL_CONTEXT_LIBRARY})
 
 # LibTorch headers cost ~20 s and 1.2 GB per translation unit: only targets that need them link it.
 add_library(ttlab_torch INTERFACE)
@@ -133,6 +139,9 @@ target_include_directories(ttlab_vision SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 ttlab_library(ttlab_sim GLOBS sim/*.cc)
 target_link_libraries(ttlab_sim PUBLIC ttlab_core ttlab_mujoco Threads::Threads)
 target_compile_definitions(ttlab_sim PRIVATE TTLAB_MODELS_DIR="${CMAKE_SOURCE_DIR}/models")
+if(TTLAB_RENDER_EGL)
+  target_compile_definitions(ttlab_sim PRIVATE TTLAB_RENDER_EGL)
+endif()
 
 ttlab_library(ttlab_policies GLOBS policies/*.cc)
 target_link_libraries(ttlab_policies PUBLIC ttlab_core)

@@ -1,6 +1,10 @@
 #include "sim/renderer.h"
 
+#ifdef TTLAB_RENDER_EGL
+#include <EGL/egl.h>
+#else
 #include <GL/osmesa.h>
+#endif
 
 #include <algorithm>
 #include <cmath>
@@ -12,10 +16,69 @@
 #include "core/check.h"
 
 namespace ttlab::sim {
-namespace {
 
-// OSMesa wants a default framebuffer even though MuJoCo draws into its own offscreen one.
-constexpr int kDefaultFramebufferPx = 16;
+#ifdef TTLAB_RENDER_EGL
+// An EGL context on the default display with no surface: MuJoCo draws into its own offscreen
+// framebuffer. The display is never terminated: it is shared by every Renderer of the process.
+struct GlContext {
+  EGLDisplay display = EGL_NO_DISPLAY;
+  EGLContext context = EGL_NO_CONTEXT;
+
+  GlContext() {
+    display = eglGetDisplay(EGL_DEFAULT_DISPLAY);
+    TTLAB_CHECK(display != EGL_NO_DISPLAY, "Renderer", "eglGetDisplay failed");
+    EGLint major = 0, minor = 0;
+    TTLAB_CHECK(eglInitialize(display, &major, &minor) == EGL_TRUE, "Renderer",
+                "eglInitialize failed, error ", eglGetError());
+    const EGLint attributes[] = {EGL_RED_SIZE,      8,  EGL_GREEN_SIZE,   8,
+                                 EGL_BLUE_SIZE,     8,  EGL_ALPHA_SIZE,   8,
+                                 EGL_DEPTH_SIZE,    24, EGL_STENCIL_SIZE, 8,
+                                 EGL_COLOR_BUFFER_TYPE, EGL_RGB_BUFFER,
+                                 EGL_SURFACE_TYPE,  EGL_PBUFFER_BIT,
+                                 EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_NONE};
+    EGLConfig config;
+    EGLint configs = 0;
+    TTLAB_CHECK(eglChooseConfig(display, attributes, &config, 1, &configs) == EGL_TRUE &&
+                    configs == 1,
+                "Renderer", "eglChooseConfig found no RGBA8/depth 24/stencil 8 OpenGL config");
+    TTLAB_CHECK(eglBindAPI(EGL_OPENGL_API) == EGL_TRUE, "Renderer", "eglBindAPI failed");
+    context = eglCreateContext(display, config, EGL_NO_CONTEXT, nullptr);
+    TTLAB_CHECK(context != EGL_NO_CONTEXT, "Renderer", "eglCreateContext failed, error ",
+                eglGetError());
+  }
+  ~GlContext() {
+    eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+    eglDestroyContext(display, context);
+  }
+  void makeCurrent() {
+    // The bound API is per thread.
+    const bool ok = eglBindAPI(EGL_OPENGL_API) == EGL_TRUE &&
+                    eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, context) == EGL_TRUE;
+    TTLAB_CHECK(ok, "Renderer", "eglMakeCurrent failed, error ", eglGetError());
+  }
+};
+#else
+struct GlContext {
+  // OSMesa wants a default framebuffer even though MuJoCo draws into its own offscreen one.
+  static constexpr int kDefaultFramebufferPx = 16;
+  OSMesaContext context = nullptr;
+  std::vector<std::uint8_t> default_framebuffer;
+
+  GlContext() {
+    context = OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 0, nullptr);
+    TTLAB_CHECK(context != nullptr, "Renderer", "OSMesaCreateContextExt failed");
+    default_framebuffer.assign(4 * kDefaultFramebufferPx * kDefaultFramebufferPx, 0);
+  }
+  ~GlContext() { OSMesaDestroyContext(context); }
+  void makeCurrent() {
+    const bool ok = OSMesaMakeCurrent(context, default_framebuffer.data(), GL_UNSIGNED_BYTE,
+                                      kDefaultFramebufferPx, kDefaultFramebufferPx);
+    TTLAB_CHECK(ok, "Renderer", "OSMesaMakeCurrent failed");
+  }
+};
+#endif
+
+namespace {
 
 void checkRenderOptions(const mjModel* model, const RenderOptions& options) {
   TTLAB_CHECK(model != nullptr, "Renderer", "model is null");
@@ -91,9 +154,7 @@ Renderer::Renderer(const mjModel* model, const RenderOptions& options,
   const int buffer_width_px = tile_columns_ * options.width_px;
   const int buffer_height_px = tile_rows_ * options.height_px;
 
-  gl_context_ = OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 0, nullptr);
-  TTLAB_CHECK(gl_context_ != nullptr, "Renderer", "OSMesaCreateContextExt failed");
-  default_framebuffer_.assign(4 * kDefaultFramebufferPx * kDefaultFramebufferPx, 0);
+  gl_ = std::make_unique<GlContext>();
   makeCurrent();
 
   // The offscreen buffer size, multisampling, curve tessellation and plane grids are read from
@@ -127,13 +188,10 @@ Renderer::~Renderer() {
   makeCurrent();
   mjr_freeContext(&context_);
   mjv_freeScene(&scene_);
-  OSMesaDestroyContext(gl_context_);
 }
 
 void Renderer::makeCurrent() {
-  const bool ok = OSMesaMakeCurrent(gl_context_, default_framebuffer_.data(), GL_UNSIGNED_BYTE,
-                                    kDefaultFramebufferPx, kDefaultFramebufferPx);
-  TTLAB_CHECK(ok, "Renderer", "OSMesaMakeCurrent failed");
+  gl_->makeCurrent();
 }
 
 mjrRect Renderer::tileViewport(int index) const {

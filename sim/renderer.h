@@ -1,7 +1,9 @@
 // Headless rendering of a MuJoCo model's fixed cameras with OSMesa (Mesa's llvmpipe software
-// rasterizer; no display, no libGL).
+// rasterizer; no display, no libGL), or, built with -DTTLAB_RENDER_EGL=ON, through an EGL context
+// without a surface (the GPU's driver where one is present; MuJoCo's sample/record.cc under
+// MJ_EGL). Everything below the context is the same code.
 //
-// Each Renderer owns one OSMesa context, one mjrContext and one mjvScene; it makes its context
+// Each Renderer owns one OpenGL context (OSMesa or EGL), one mjrContext and one mjvScene; it makes its context
 // current at every call, so it may be used from any thread, but by one thread at a time. All
 // OSMesa contexts of a process share one llvmpipe rasterizer behind a lock, so more threads do not
 // give more images per second (two processes gave 1.5x when measured).
@@ -33,12 +35,13 @@
 #include <mujoco/mujoco.h>
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
-struct osmesa_context;
-
 namespace ttlab::sim {
+
+struct GlContext;  // OSMesa or EGL, by build (renderer.cc)
 
 struct RenderOptions {
   int width_px = 640;
@@ -135,8 +138,7 @@ class Renderer {
   std::vector<mjvCamera> cameras_;
   int tile_columns_ = 1;
   int tile_rows_ = 1;
-  osmesa_context* gl_context_ = nullptr;
-  std::vector<std::uint8_t> default_framebuffer_;  // OSMesa needs one; we draw offscreen
+  std::unique_ptr<GlContext> gl_;
   mjvOption option_;
   mjvScene scene_;
   mjrContext context_;
