@@ -28,8 +28,11 @@ struct GlContext {
     display = eglGetDisplay(EGL_DEFAULT_DISPLAY);
     TTLAB_CHECK(display != EGL_NO_DISPLAY, "Renderer", "eglGetDisplay failed");
     EGLint major = 0, minor = 0;
+    // Mesa without a display (no X, no Wayland) needs EGL_PLATFORM=surfaceless in the
+    // environment; a GPU's driver (e.g. NVIDIA's) does not.
     TTLAB_CHECK(eglInitialize(display, &major, &minor) == EGL_TRUE, "Renderer",
-                "eglInitialize failed, error ", eglGetError());
+                "eglInitialize failed, error ", eglGetError(),
+                " (without a display, Mesa needs EGL_PLATFORM=surfaceless)");
     const EGLint attributes[] = {EGL_RED_SIZE,      8,  EGL_GREEN_SIZE,   8,
                                  EGL_BLUE_SIZE,     8,  EGL_ALPHA_SIZE,   8,
                                  EGL_DEPTH_SIZE,    24, EGL_STENCIL_SIZE, 8,
