@@ -12,7 +12,8 @@
 //                pixel with the same probability: vision/detection_sim.h), and each report is then
 //                dropped with probability detection_miss_prob. Consensus (vision/consensus.h)
 //                gives one 3D point or none.
-//   rendered     every camera is rendered with OSMesa (sim/renderer.h) at the frame; the trained
+//   rendered     every camera is rendered (sim/renderer.h) at the frame, as tracked regions while
+//                the tracker holds the ball (below) and whole otherwise; the trained
 //                5x5 unit + Algorithm 6 (vision/ball_detector.h) report at most one ball pixel per
 //                image; the same consensus.
 // Tracked regions (rendered mode, `region.enabled`): while the tracker holds a flight, each camera
