@@ -1,17 +1,87 @@
 #include "sim/renderer.h"
 
+#ifdef TTLAB_RENDER_EGL
+#include <EGL/egl.h>
+#else
 #include <GL/osmesa.h>
+#endif
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "core/check.h"
 
 namespace ttlab::sim {
-namespace {
 
-// OSMesa wants a default framebuffer even though MuJoCo draws into its own offscreen one.
-constexpr int kDefaultFramebufferPx = 16;
+#ifdef TTLAB_RENDER_EGL
+// An EGL context on the default display with no surface: MuJoCo draws into its own offscreen
+// framebuffer. The display is never terminated: it is shared by every Renderer of the process.
+struct GlContext {
+  EGLDisplay display = EGL_NO_DISPLAY;
+  EGLContext context = EGL_NO_CONTEXT;
+
+  GlContext() {
+    display = eglGetDisplay(EGL_DEFAULT_DISPLAY);
+    TTLAB_CHECK(display != EGL_NO_DISPLAY, "Renderer", "eglGetDisplay failed");
+    EGLint major = 0, minor = 0;
+    // Mesa without a display (no X, no Wayland) needs EGL_PLATFORM=surfaceless in the
+    // environment; a GPU's driver (e.g. NVIDIA's) does not.
+    TTLAB_CHECK(eglInitialize(display, &major, &minor) == EGL_TRUE, "Renderer",
+                "eglInitialize failed, error ", eglGetError(),
+                " (without a display, Mesa needs EGL_PLATFORM=surfaceless)");
+    const EGLint attributes[] = {EGL_RED_SIZE,      8,  EGL_GREEN_SIZE,   8,
+                                 EGL_BLUE_SIZE,     8,  EGL_ALPHA_SIZE,   8,
+                                 EGL_DEPTH_SIZE,    24, EGL_STENCIL_SIZE, 8,
+                                 EGL_COLOR_BUFFER_TYPE, EGL_RGB_BUFFER,
+                                 EGL_SURFACE_TYPE,  EGL_PBUFFER_BIT,
+                                 EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_NONE};
+    EGLConfig config;
+    EGLint configs = 0;
+    TTLAB_CHECK(eglChooseConfig(display, attributes, &config, 1, &configs) == EGL_TRUE &&
+                    configs == 1,
+                "Renderer", "eglChooseConfig found no RGBA8/depth 24/stencil 8 OpenGL config");
+    TTLAB_CHECK(eglBindAPI(EGL_OPENGL_API) == EGL_TRUE, "Renderer", "eglBindAPI failed");
+    context = eglCreateContext(display, config, EGL_NO_CONTEXT, nullptr);
+    TTLAB_CHECK(context != EGL_NO_CONTEXT, "Renderer", "eglCreateContext failed, error ",
+                eglGetError());
+  }
+  ~GlContext() {
+    eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+    eglDestroyContext(display, context);
+  }
+  void makeCurrent() {
+    // The bound API is per thread.
+    const bool ok = eglBindAPI(EGL_OPENGL_API) == EGL_TRUE &&
+                    eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, context) == EGL_TRUE;
+    TTLAB_CHECK(ok, "Renderer", "eglMakeCurrent failed, error ", eglGetError());
+  }
+};
+#else
+struct GlContext {
+  // OSMesa wants a default framebuffer even though MuJoCo draws into its own offscreen one.
+  static constexpr int kDefaultFramebufferPx = 16;
+  OSMesaContext context = nullptr;
+  std::vector<std::uint8_t> default_framebuffer;
+
+  GlContext() {
+    context = OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 0, nullptr);
+    TTLAB_CHECK(context != nullptr, "Renderer", "OSMesaCreateContextExt failed");
+    default_framebuffer.assign(4 * kDefaultFramebufferPx * kDefaultFramebufferPx, 0);
+  }
+  ~GlContext() { OSMesaDestroyContext(context); }
+  void makeCurrent() {
+    const bool ok = OSMesaMakeCurrent(context, default_framebuffer.data(), GL_UNSIGNED_BYTE,
+                                      kDefaultFramebufferPx, kDefaultFramebufferPx);
+    TTLAB_CHECK(ok, "Renderer", "OSMesaMakeCurrent failed");
+  }
+};
+#endif
+
+namespace {
 
 void checkRenderOptions(const mjModel* model, const RenderOptions& options) {
   TTLAB_CHECK(model != nullptr, "Renderer", "model is null");
@@ -87,9 +157,7 @@ Renderer::Renderer(const mjModel* model, const RenderOptions& options,
   const int buffer_width_px = tile_columns_ * options.width_px;
   const int buffer_height_px = tile_rows_ * options.height_px;
 
-  gl_context_ = OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 0, nullptr);
-  TTLAB_CHECK(gl_context_ != nullptr, "Renderer", "OSMesaCreateContextExt failed");
-  default_framebuffer_.assign(4 * kDefaultFramebufferPx * kDefaultFramebufferPx, 0);
+  gl_ = std::make_unique<GlContext>();
   makeCurrent();
 
   // The offscreen buffer size, multisampling, curve tessellation and plane grids are read from
@@ -123,13 +191,10 @@ Renderer::~Renderer() {
   makeCurrent();
   mjr_freeContext(&context_);
   mjv_freeScene(&scene_);
-  OSMesaDestroyContext(gl_context_);
 }
 
 void Renderer::makeCurrent() {
-  const bool ok = OSMesaMakeCurrent(gl_context_, default_framebuffer_.data(), GL_UNSIGNED_BYTE,
-                                    kDefaultFramebufferPx, kDefaultFramebufferPx);
-  TTLAB_CHECK(ok, "Renderer", "OSMesaMakeCurrent failed");
+  gl_->makeCurrent();
 }
 
 mjrRect Renderer::tileViewport(int index) const {
@@ -154,8 +219,7 @@ void Renderer::copyTile(int index, int buffer_width_px, CameraImage& frame) cons
   }
 }
 
-void Renderer::render(mjData* data, std::vector<CameraImage>& frames) {
-  TTLAB_CHECK(data != nullptr, "Renderer::render", "data is null");
+void Renderer::prepareFrames(const mjData* data, std::vector<CameraImage>& frames) const {
   const int n = numCameras();
   if (static_cast<int>(frames.size()) != n) frames.resize(n);
   for (int i = 0; i < n; ++i) {
@@ -163,10 +227,17 @@ void Renderer::render(mjData* data, std::vector<CameraImage>& frames) {
     frame.camera_id = camera_ids_[i];
     if (frame.camera_name != camera_names_[i]) frame.camera_name = camera_names_[i];
     frame.time_s = data->time;
+    frame.region = PixelRect{0, 0, options_.width_px, options_.height_px};
     frame.image.width_px = options_.width_px;
     frame.image.height_px = options_.height_px;
     frame.image.rgb.resize(3 * static_cast<std::size_t>(options_.width_px) * options_.height_px);
   }
+}
+
+void Renderer::render(mjData* data, std::vector<CameraImage>& frames) {
+  TTLAB_CHECK(data != nullptr, "Renderer::render", "data is null");
+  const int n = numCameras();
+  prepareFrames(data, frames);
 
   makeCurrent();
   // The geoms do not depend on the camera (mjr_render sorts transparent ones per camera), so the
@@ -189,6 +260,111 @@ void Renderer::render(mjData* data, std::vector<CameraImage>& frames) {
   }
   const int error = mjr_getError();
   TTLAB_CHECK(error == 0, "Renderer::render", "OpenGL error ", error);
+}
+
+void Renderer::renderRegions(mjData* data, const std::vector<PixelRect>& regions,
+                             std::vector<CameraImage>& frames) {
+  const char* where = "Renderer::renderRegions";
+  TTLAB_CHECK(data != nullptr, where, "data is null");
+  TTLAB_CHECK(!options_.tile_cameras, where, "regions need tile_cameras = false");
+  const int n = numCameras();
+  TTLAB_CHECK(static_cast<int>(regions.size()) == n, where, "got ", regions.size(),
+              " regions, expected one per camera (", n, ")");
+  prepareFrames(data, frames);
+
+  makeCurrent();
+  mjv_updateScene(model_, data, &option_, nullptr, &cameras_[0], mjCAT_ALL, &scene_);
+  all_geoms_.assign(scene_.geoms, scene_.geoms + scene_.ngeom);
+  drawn_geoms_.assign(n, 0);
+  for (int i = 0; i < n; ++i) {
+    // Clipped to the image.
+    const PixelRect& want = regions[i];
+    const int left = std::max(0, want.left_px), top = std::max(0, want.top_px);
+    const int right = std::min(options_.width_px, want.left_px + std::max(0, want.width_px));
+    const int bottom = std::min(options_.height_px, want.top_px + std::max(0, want.height_px));
+    CameraImage& frame = frames[i];
+    frame.region = PixelRect{left, top, std::max(0, right - left), std::max(0, bottom - top)};
+    if (frame.region.empty()) frame.region = PixelRect{};
+    frame.image.width_px = frame.region.width_px;
+    frame.image.height_px = frame.region.height_px;
+    frame.image.rgb.resize(3 * static_cast<std::size_t>(frame.image.width_px) *
+                           frame.image.height_px);
+    if (frame.region.empty()) continue;
+    if (i > 0) mjv_updateCamera(model_, data, &cameras_[i], &scene_);
+    renderRegion(frame.region, frame);
+    drawn_geoms_[i] = scene_.ngeom;
+  }
+  std::copy(all_geoms_.begin(), all_geoms_.end(), scene_.geoms);
+  scene_.ngeom = static_cast<int>(all_geoms_.size());
+  const int error = mjr_getError();
+  TTLAB_CHECK(error == 0, where, "OpenGL error ", error);
+}
+
+void Renderer::renderRegion(const PixelRect& region, CameraImage& frame) {
+  const double width_px = options_.width_px, height_px = options_.height_px;
+  for (mjvGLCamera& camera : scene_.camera) {
+    // The full image spans [center - half_width, center + half_width] x [bottom, top] on the near
+    // plane (mjr_render matches the half width to the viewport's aspect); one pixel is
+    // (top - bottom) / height_px wide and high, so the region's part is cut out pixel-exactly.
+    const double top = camera.frustum_top, bottom = camera.frustum_bottom;
+    const double pixel = (top - bottom) / height_px;
+    const double left = camera.frustum_center - 0.5 * width_px * pixel;
+    camera.frustum_center =
+        static_cast<float>(left + pixel * (region.left_px + 0.5 * region.width_px));
+    camera.frustum_top = static_cast<float>(top - pixel * region.top_px);
+    camera.frustum_bottom = static_cast<float>(top - pixel * (region.top_px + region.height_px));
+  }
+  cullGeoms(mjv_averageCamera(&scene_.camera[0], &scene_.camera[1]),
+            static_cast<double>(region.width_px) / region.height_px);
+  const mjrRect viewport{0, 0, region.width_px, region.height_px};
+  mjr_render(viewport, &scene_, &context_);
+  mjr_readPixels(readback_.data(), nullptr, viewport, &context_);
+  const std::size_t row_bytes = 3 * static_cast<std::size_t>(region.width_px);
+  for (int row = 0; row < region.height_px; ++row) {
+    // Image row 0 is the top: the last OpenGL row.
+    std::memcpy(frame.image.rgb.data() + row * row_bytes,
+                readback_.data() + (region.height_px - 1 - row) * row_bytes, row_bytes);
+  }
+}
+
+void Renderer::cullGeoms(const mjvGLCamera& camera, double aspect) {
+  if (options_.shadows || options_.reflections) {
+    // Shadow maps and mirror passes draw geoms outside the frustum into it.
+    std::copy(all_geoms_.begin(), all_geoms_.end(), scene_.geoms);
+    scene_.ngeom = static_cast<int>(all_geoms_.size());
+    return;
+  }
+  // Side planes of the (off-axis) frustum in camera coordinates (x right, y up, z forward), as
+  // inward normals; near = n, x in [l, r] and y in [b, t] at z = n; `aspect` = viewport width /
+  // height, from which mjr_render sets the horizontal extent.
+  const double n = camera.frustum_near;
+  const double half_width = 0.5 * static_cast<double>(camera.frustum_top - camera.frustum_bottom) *
+                            aspect;
+  const double l = camera.frustum_center - half_width, r = camera.frustum_center + half_width;
+  const double b = camera.frustum_bottom, t = camera.frustum_top;
+  const Eigen::Vector3d planes[4] = {Eigen::Vector3d(n, 0, -l).normalized(),
+                                     Eigen::Vector3d(-n, 0, r).normalized(),
+                                     Eigen::Vector3d(0, n, -b).normalized(),
+                                     Eigen::Vector3d(0, -n, t).normalized()};
+  const Eigen::Vector3d forward(camera.forward[0], camera.forward[1], camera.forward[2]);
+  const Eigen::Vector3d up(camera.up[0], camera.up[1], camera.up[2]);
+  const Eigen::Vector3d right = forward.cross(up);
+  const Eigen::Vector3d eye(camera.pos[0], camera.pos[1], camera.pos[2]);
+  int kept = 0;
+  for (const mjvGeom& geom : all_geoms_) {
+    bool visible = true;
+    // Model geoms have a bounding sphere about their frame; planes (rbound 0) and decor do not
+    // and are always drawn.
+    if (geom.modelrbound > 0.0f) {
+      const Eigen::Vector3d d = Eigen::Vector3d(geom.pos[0], geom.pos[1], geom.pos[2]) - eye;
+      const Eigen::Vector3d p_C(d.dot(right), d.dot(up), d.dot(forward));
+      for (const Eigen::Vector3d& plane : planes) {
+        if (plane.dot(p_C) < -geom.modelrbound) visible = false;
+      }
+    }
+    if (visible) scene_.geoms[kept++] = geom;
+  }
+  scene_.ngeom = kept;
 }
 
 }  // namespace ttlab::sim
