@@ -194,10 +194,28 @@ JointSample QuinticSegment::at(double s) const {
   return out;
 }
 
+namespace {
+
+// A segment's state plus the bump e sin^4(pi s / T) at s in [0, T] (and its time derivatives).
+JointSample withBump(JointSample x, const RobotJoints& e_rad, double s, double T) {
+  constexpr double kPi = 3.14159265358979323846;
+  const double w = kPi / T, a = w * s;
+  const double sn = std::sin(a), cs = std::cos(a);
+  // d/ds sin^4 = 4 w sin^3 cos; d2/ds2 = 4 w^2 (3 sin^2 cos^2 - sin^4).
+  x.q_rad += e_rad * (sn * sn * sn * sn);
+  x.qd_radps += e_rad * (4.0 * w * sn * sn * sn * cs);
+  x.qdd_radps2 += e_rad * (4.0 * w * w * (3.0 * sn * sn * cs * cs - sn * sn * sn * sn));
+  return x;
+}
+
+}  // namespace
+
 JointTrajectory strokeTrajectory(const JointSample& start, double t_start_s,
                                  const RobotJoints& q_hit_rad, const RobotJoints& qd_hit_radps,
                                  double t_hit_s, double follow_s, const RobotJoints& q_ready_rad,
-                                 double back_s, double dt_s) {
+                                 double back_s, double dt_s, double follow_gain,
+                                 const RobotJoints& swing_bump_rad,
+                                 const RobotJoints& follow_bump_rad) {
   TTLAB_CHECK(t_hit_s > t_start_s, "strokeTrajectory", "t_hit_s is ", t_hit_s,
               ", expected after t_start_s = ", t_start_s);
   TTLAB_CHECK(follow_s > 0.0 && back_s > 0.0, "strokeTrajectory", "follow_s is ", follow_s,
@@ -206,7 +224,7 @@ JointTrajectory strokeTrajectory(const JointSample& start, double t_start_s,
   hit.q_rad = q_hit_rad;
   hit.qd_radps = qd_hit_radps;
   JointSample rest;
-  rest.q_rad = q_hit_rad + 0.5 * follow_s * qd_hit_radps;
+  rest.q_rad = q_hit_rad + follow_gain * 0.5 * follow_s * qd_hit_radps;
   JointSample ready;
   ready.q_rad = q_ready_rad;
   const QuinticSegment swing(start, hit, t_hit_s - t_start_s);
@@ -218,9 +236,10 @@ JointTrajectory strokeTrajectory(const JointSample& start, double t_start_s,
   for (int k = 0; k < n; ++k) {
     const double s = k * dt_s;
     if (s < swing.duration()) {
-      trajectory.append(swing.at(s));
+      trajectory.append(withBump(swing.at(s), swing_bump_rad, s, swing.duration()));
     } else if (s < swing.duration() + follow_s) {
-      trajectory.append(follow.at(s - swing.duration()));
+      const double f = s - swing.duration();
+      trajectory.append(withBump(follow.at(f), follow_bump_rad, f, follow_s));
     } else {
       trajectory.append(back.at(s - swing.duration() - follow_s));
     }
@@ -334,11 +353,19 @@ std::optional<TeacherStroke> planTeacherStroke(const TeacherConfig& c, const Bal
   const Eigen::Vector3d target_jitter(c.target_sd_m * normal(rng), c.target_sd_m * normal(rng), 0.0);
   const double flight_time =
       c.flight_time_min_s + (c.flight_time_max_s - c.flight_time_min_s) * unit(rng);
-  const double swing = c.swing_min_s + (c.swing_max_s - c.swing_min_s) * unit(rng);
+  const double swing_draw = c.swing_min_s + (c.swing_max_s - c.swing_min_s) * unit(rng);
   RobotJoints posture = c.q_posture_rad;
   for (int j = 0; j < kRobotDofs; ++j) posture(j) += c.posture_sd_rad * normal(rng);
   RobotJoints q_start = c.q_ready_rad;
   for (int j = 0; j < kRobotDofs; ++j) q_start(j) += c.ready_sd_rad * normal(rng);
+  // The human variability of fig. 2.3 (TeacherConfig), drawn only when switched on.
+  const double tempo = c.timing_sd > 0 ? std::exp(c.timing_sd * normal(rng)) : 1.0;
+  const double amplitude = c.amplitude_sd > 0 ? 1.0 + c.amplitude_sd * normal(rng) : 1.0;
+  RobotJoints swing_bump = RobotJoints::Zero(), follow_bump = RobotJoints::Zero();
+  if (c.noise_sd_rad > 0) {
+    for (int j = 0; j < kRobotDofs; ++j) swing_bump(j) = c.noise_sd_rad * normal(rng);
+    for (int j = 0; j < kRobotDofs; ++j) follow_bump(j) = c.noise_sd_rad * normal(rng);
+  }
 
   TeacherStroke stroke;
   HitPointOptions hit_options = c.hit;
@@ -357,6 +384,9 @@ std::optional<TeacherStroke> planTeacherStroke(const TeacherConfig& c, const Bal
   if (!stroke.ik.converged) return std::nullopt;
   stroke.q_hit_rad = stroke.ik.q_rad;
   stroke.qd_hit_radps = racketJointVelocity(c.arm, stroke.q_hit_rad, racket->v_WRacket_mps);
+  const double swing = tempo * swing_draw;
+  const double follow = tempo * c.follow_s;
+  if (c.amplitude_sd > 0) q_start = stroke.q_hit_rad + amplitude * (q_start - stroke.q_hit_rad);
   stroke.t_start_s = hit->t_s - swing;
   stroke.q_start_rad = q_start;
   // Settle into the start posture over at least 0.15 s before the swing.
@@ -369,8 +399,8 @@ std::optional<TeacherStroke> planTeacherStroke(const TeacherConfig& c, const Bal
   start.q_rad = q_start;
   const QuinticSegment settle(now_state, start, settle_s);
   const JointTrajectory swing_part = strokeTrajectory(
-      start, stroke.t_start_s, stroke.q_hit_rad, stroke.qd_hit_radps, hit->t_s, c.follow_s,
-      c.q_ready_rad, c.back_s, c.control_dt_s);
+      start, stroke.t_start_s, stroke.q_hit_rad, stroke.qd_hit_radps, hit->t_s, follow,
+      c.q_ready_rad, c.back_s, c.control_dt_s, amplitude, swing_bump, follow_bump);
   // One trajectory on the control grid from now: settle, then the stroke.
   stroke.trajectory = JointTrajectory(now_s, c.control_dt_s);
   const double t_end = swing_part.endTime();

@@ -98,10 +98,15 @@ class QuinticSegment {
 // t_hit_s, a follow-through decelerating to rest at q_hit + 0.5 qd_hit follow_s over follow_s,
 // then back to q_ready over back_s. Throws std::invalid_argument if t_hit_s <= t_start_s or a
 // duration is not positive.
+// follow_gain scales the follow-through's travel (0.5 qd_hit follow_s); swing_bump_rad and
+// follow_bump_rad are the per-joint amplitudes e of the sin^4 shape bumps added to the swing and
+// the follow-through (TeacherConfig::noise_sd_rad).
 JointTrajectory strokeTrajectory(const JointSample& start, double t_start_s,
                                  const RobotJoints& q_hit_rad, const RobotJoints& qd_hit_radps,
                                  double t_hit_s, double follow_s, const RobotJoints& q_ready_rad,
-                                 double back_s, double dt_s);
+                                 double back_s, double dt_s, double follow_gain = 1.0,
+                                 const RobotJoints& swing_bump_rad = RobotJoints::Zero(),
+                                 const RobotJoints& follow_bump_rad = RobotJoints::Zero());
 
 // The arm the teacher moves: DH kinematics with the racket centre as task frame T, whose
 // `normal_T` axis is the face normal, and the joint limits it must respect.
@@ -172,6 +177,20 @@ struct TeacherConfig {
   double swing_min_s = 0.35, swing_max_s = 0.45;  // ready -> hit
   double follow_s = 0.35;  // about the swing: the hit falls mid-stroke, as in people (thesis 2.3.5)
   double back_s = 0.6;
+  // A person's strokes differ beyond where they aim (thesis fig. 2.3: six forehand demonstrations
+  // of the shoulder yaw, 0.4-0.6 s long, with visibly different amplitudes and shapes). Each is
+  // drawn only when non-zero, so a teacher without them draws exactly as before:
+  //   timing_sd     tempo: swing and follow-through durations both times exp(timing_sd N(0, 1))
+  //                 (0.1 spans about 0.8-1.2x at two sd, the thesis's 0.4-0.6 s);
+  //   amplitude_sd  size: the backswing (ready posture - hit posture) and the follow-through
+  //                 travel both times 1 + amplitude_sd N(0, 1);
+  //   noise_sd_rad  shape: per joint, on the swing and on the follow-through, a bump
+  //                 e sin^4(pi s), s the segment's phase, e ~ N(0, noise_sd_rad^2). The bump and
+  //                 its first three derivatives vanish at the segment's ends, so the hit (pose
+  //                 and velocity) and the joins are unchanged: the path between them differs.
+  double timing_sd = 0.0;
+  double amplitude_sd = 0.0;
+  double noise_sd_rad = 0.0;
   double control_dt_s = 0.002;
 };
 

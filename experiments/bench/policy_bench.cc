@@ -81,7 +81,11 @@ experiments::PolicyForecasterSetup forecasterSetup(int kind) {
 void BM_ReplanCycle(benchmark::State& state) {
   static const std::shared_ptr<const policies::StrikingModel> striking = model();
   const sim::EpisodeConfig episode;
-  const experiments::GeometricVisionModel vision{0.005, 0.0, 0.0};
+  // The ball centre + 5 mm noise at every frame: the cycle's cost, not the vision's, is timed.
+  experiments::PolicyVisionConfig vision_config;
+  vision_config.noise_m = 0.005;
+  vision_config.miss_prob = 0.0;
+  const experiments::PolicyVision vision(vision_config);
   const std::shared_ptr<const BallForecaster> forecaster =
       experiments::makePolicyForecaster(forecasterSetup(state.range(0)), episode, vision);
   // Training may use more threads; a cycle is timed on one.

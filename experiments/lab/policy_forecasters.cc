@@ -26,6 +26,7 @@ PolicyForecasterSetup readPolicyForecasterSetup(const Params& p) {
   if (g.has("speed_mps")) s.train_speed_mps = g.number("speed_mps", std::nullopt, 0.5);
   if (g.has("elevation_rad")) s.train_elevation_rad = g.number("elevation_rad", std::nullopt, -1.5, 1.5);
   if (g.has("azimuth_rad")) s.train_azimuth_rad = g.number("azimuth_rad", std::nullopt, -1.5, 1.5);
+  if (g.has("muzzle_x_m")) s.train_muzzle_x_m = g.number("muzzle_x_m", std::nullopt, -1.5, 1.5);
   const Params pr = b.section("promp");
   s.promp_flights = static_cast<int>(pr.integer("flights", s.promp_flights, 2, 1000000));
   s.promp.basis.num_rbf = static_cast<int>(pr.integer("num_rbf", s.promp.basis.num_rbf, 0, 100));
@@ -53,7 +54,7 @@ double defaultPlanningTimeS(const std::string& kind) {
 }
 
 std::vector<SampledTrajectory> recordGunFlights(const sim::EpisodeConfig& episode,
-                                                const GeometricVisionModel& vision, int count,
+                                                const PolicyVision& vision, int count,
                                                 double duration_s, double min_z_m,
                                                 std::uint64_t seed) {
   const char* where = "recordGunFlights";
@@ -71,29 +72,27 @@ std::vector<SampledTrajectory> recordGunFlights(const sim::EpisodeConfig& episod
   std::vector<SampledTrajectory> flights;
   flights.reserve(count);
   sim::Episode sim(config);
+  std::vector<char> in_play(steps);
   for (int i = 0; i < count; ++i) {
     std::mt19937_64 rng = makeRng(seed, {static_cast<std::uint64_t>(i)});
+    VisionObserver observer(vision, rng());
+    std::fill(in_play.begin(), in_play.end(), 0);
+    sim.setFrameCallback([&](const sim::CameraFrame& frame, const sim::World& world) {
+      observer.onFrame(frame, world);
+      const long k = std::lround(frame.t_s / dt);
+      if (k >= 0 && k < steps) in_play[k] = world.ballAt(frame.t_s).p_W.z() >= min_z_m;
+    });
+    sim.reset(rng);
+    while (sim.step()) {
+    }
     SampledTrajectory f;
     f.t0_s = 0.0;
     f.dt_s = dt;
     f.p_WBall_m.assign(steps, Eigen::Vector3d::Constant(kNaN));
-    std::uniform_real_distribution<double> unit(0.0, 1.0);
-    std::normal_distribution<double> noise(0.0, vision.noise_m);
-    sim.setFrameCallback([&](const sim::CameraFrame& frame, const sim::World& world) {
-      const long k = std::lround(frame.t_s / dt);
-      if (k < 0 || k >= steps) return;
-      const Eigen::Vector3d p_W = world.ballAt(frame.t_s).p_W;
-      if (p_W.z() < min_z_m) return;
-      if (unit(rng) < vision.miss_prob) return;
-      if (unit(rng) < vision.outlier_prob) {
-        f.p_WBall_m[k] = Eigen::Vector3d(-0.8 + 1.6 * unit(rng), -2.0 + 4.0 * unit(rng),
-                                         0.76 + 0.8 * unit(rng));
-      } else {
-        f.p_WBall_m[k] = p_W + Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
-      }
-    });
-    sim.reset(rng);
-    while (sim.step()) {
+    // Frames the tracker still held at the end never reached a policy either: left missing.
+    for (const BallObservation& o : observer.all()) {
+      const long k = std::lround(o.t_s / dt);
+      if (o.valid() && k >= 0 && k < steps && in_play[k]) f.p_WBall_m[k] = o.p_WBall_m;
     }
     flights.push_back(std::move(f));
   }
@@ -102,7 +101,7 @@ std::vector<SampledTrajectory> recordGunFlights(const sim::EpisodeConfig& episod
 
 std::shared_ptr<const BallForecaster> makePolicyForecaster(const PolicyForecasterSetup& setup,
                                                            const sim::EpisodeConfig& episode,
-                                                           const GeometricVisionModel& vision) {
+                                                           const PolicyVision& vision) {
   if (setup.kind == "physics") return std::make_shared<const PhysicsForecaster>();
   if (setup.kind == "ekf") return std::make_shared<const EkfForecaster>();
   auto wrapTvae = [&](std::shared_ptr<const BallForecaster> model, const nn::TvaeConfig& c) {
@@ -119,6 +118,7 @@ std::shared_ptr<const BallForecaster> makePolicyForecaster(const PolicyForecaste
   if (setup.train_speed_mps) train.gun.speed_mps.mean = *setup.train_speed_mps;
   if (setup.train_elevation_rad) train.gun.elevation_rad.mean = *setup.train_elevation_rad;
   if (setup.train_azimuth_rad) train.gun.azimuth_rad.mean = *setup.train_azimuth_rad;
+  if (setup.train_muzzle_x_m) train.gun.muzzle_W[0].mean = *setup.train_muzzle_x_m;
   const std::vector<SampledTrajectory> flights =
       recordGunFlights(train, vision, setup.kind == "promp" ? setup.promp_flights : setup.flights,
                        setup.flight_s, setup.min_z_m,

@@ -6,16 +6,15 @@
 //   tvae          the TVAE (core/forecast/nn/tvae.h) trained on `flights` recorded gun flights, or loaded from
 //                 `ball_model.tvae_model`.
 // Recorded flights: gun launches in sim/'s Episode with the robot parked out of the ball's way,
-// the ball seen at every camera frame from the launch for `flight_s` through a stand-in for the
-// vision (GeometricVisionModel below: the true centre + isotropic noise, missing frames and
-// outliers at the rates of the runner's truth_noise settings; not the cameras, consensus and
-// tracker that the policy sees in geometric or rendered mode), and only while the true ball is
-// above `min_z_m` (below the table top the ball has left play; its
-// floor bounces would otherwise take basis functions and inflate the ball ProMP's Sigma_y). The
-// gun is the cell's, with the means of `ball_model.train_gun` (speed_mps, elevation_rad,
-// azimuth_rad) when given, so a sweep can test the models on a gun setting they were not trained
-// on. The flights' streams come from `ball_model.seed`, not from the cell: every cell with the
-// same training gun learns the same model.
+// seen from the launch for `flight_s` through the cell's own vision (experiments/lab/
+// policy_vision.h: in geometric mode the cameras' projections, pixel noise, missed and outlier
+// detections, consensus and tracker; the policy's ball observer, so the models learn what the
+// policy will show them), and kept only while the true ball is above `min_z_m` (below the table
+// top the ball has left play; its floor bounces would otherwise take basis functions and inflate
+// the ball ProMP's Sigma_y). The gun is the cell's, with the means of `ball_model.train_gun`
+// (speed_mps, elevation_rad, azimuth_rad, muzzle_x_m) when given, so a sweep can test them on a gun
+// setting they were not trained on. The flights' streams come from `ball_model.seed`, not from
+// the cell: every cell with the same training gun and vision learns the same model.
 //
 // Time: both learned models need the observations from the launch on (the runner's episodes
 // start at the launch, t = 0). The TVAE works on its own 180 Hz lattice from the first
@@ -26,7 +25,8 @@
 //
 // Params (strict), all under `ball_model` except `forecaster`:
 //   forecaster: physics | ekf | tvae | promp
-//   ball_model: {seed, flights, flight_s, min_z_m, train_gun: {speed_mps, elevation_rad, azimuth_rad},
+//   ball_model: {seed, flights, flight_s, min_z_m, train_gun: {speed_mps, elevation_rad, azimuth_rad,
+//                muzzle_x_m},
 //                promp: {flights, num_rbf, rbf_width, poly_degree, span_s, max_launch_lead_s},
 //                tvae: {horizon_steps, hidden_units, hidden_layers, latent_dim, ...},
 //                training: {max_epochs, batch_size, ...}, tvae_model, tvae_samples}
@@ -43,17 +43,10 @@
 #include "core/forecast/nn/tvae.h"
 #include "core/forecast/promp_ball_forecaster.h"
 #include "experiments/harness/params.h"
+#include "experiments/lab/policy_vision.h"
 #include "sim/episode.h"
 
 namespace ttlab::experiments {
-
-// The runner's geometric vision: the true ball centre + isotropic noise, missing with miss_prob,
-// a uniform point in the ball's workspace with outlier_prob.
-struct GeometricVisionModel {
-  double noise_m = 0.005;
-  double miss_prob = 0.05;
-  double outlier_prob = 0.0;
-};
 
 struct PolicyForecasterSetup {
   std::string kind = "physics";
@@ -61,7 +54,7 @@ struct PolicyForecasterSetup {
   int flights = 200;
   double flight_s = 2.0;
   double min_z_m = 0.6;
-  std::optional<double> train_speed_mps, train_elevation_rad, train_azimuth_rad;
+  std::optional<double> train_speed_mps, train_elevation_rad, train_azimuth_rad, train_muzzle_x_m;
   int promp_flights = 80;
   BallProMPConfig promp;
   nn::TvaeConfig tvae;
@@ -80,19 +73,20 @@ PolicyForecasterSetup readPolicyForecasterSetup(const Params& p);
 // rounded up to the next millisecond. Throws std::invalid_argument on an unknown kind.
 double defaultPlanningTimeS(const std::string& kind);
 
-// Gun launches in an Episode with the robot parked, observed from the launch (t = 0) at every
-// camera frame for duration_s: entry k at k / rate_hz (NaN = missing, or the ball below
-// min_z_m). Flight i draws from
-// makeRng(seed, {i}). Needs cameras.phase_s = 0 (entry 0 is the launch).
+// Gun launches in an Episode with the robot parked, observed through `vision` (a VisionObserver
+// per flight) from the launch (t = 0) for duration_s: entry k is the observation of the frame
+// captured at k / rate_hz (NaN = missing, rejected by the tracker, or the true ball below
+// min_z_m), whatever its latency. Flight i draws from makeRng(seed, {i}). Needs
+// cameras.phase_s = 0 (entry 0 is the launch); rendered vision must be prepared.
 std::vector<SampledTrajectory> recordGunFlights(const sim::EpisodeConfig& episode,
-                                                const GeometricVisionModel& vision, int count,
+                                                const PolicyVision& vision, int count,
                                                 double duration_s, double min_z_m,
                                                 std::uint64_t seed);
 
 // The forecaster of `setup` for the cell whose episode is `episode` (learning at call time).
 std::shared_ptr<const BallForecaster> makePolicyForecaster(const PolicyForecasterSetup& setup,
                                                            const sim::EpisodeConfig& episode,
-                                                           const GeometricVisionModel& vision);
+                                                           const PolicyVision& vision);
 
 // Forecasts of a model defined on the lattice origin + k dt, k in [0, horizon_steps) (origin =
 // first observation), on any grid inside it: the covering lattice steps are forecast with

@@ -26,11 +26,13 @@
 // crossed the net plane above the table), hit_offset_cm (ball centre to blade centre in the face
 // plane at the hit: the controller's tracking error plus the plan's), hit_phase (the executed
 // plan's most likely hitting phase z; NaN for the teacher), obs_rate and obs_error_cm (frames
-// released with a position, and their mean error against the truth). The whole executed motion
-// is judged (sim/episode.h): a trial lasts until the ball's outcome is decided, the robot's last
-// command has ended and the arm has settled, or `max_duration_s`; timed_out counts trials that hit
-// that limit with the arm still commanded or moving, stroke_end_s is when the last command ended
-// and judged_until_s when judging stopped (>= stroke_end_s unless timed out).
+// released with a position, and their mean error against the truth), why the policy did not move
+// (refused_threshold, refused_no_plan, refused_waiting, refused_loglik, plans: appendRefusal).
+// The whole executed motion is judged (sim/episode.h): a trial lasts until the ball's outcome is
+// decided, the robot's last command has ended and the arm has settled, or `max_duration_s`;
+// timed_out counts trials that hit that limit with the arm still commanded or moving,
+// stroke_end_s is when the last command ended and judged_until_s when judging stopped
+// (>= stroke_end_s unless timed out).
 //
 // Latencies: a camera frame reaches the policy `vision.latency_s` after its capture
 // (experiments/lab/policy_vision.h) and a planning cycle's plan takes effect `planning_time_s`
@@ -187,6 +189,23 @@ TrialRecord trialRecord(const sim::Episode& episode, bool refused, const StrokeP
   return record;
 }
 
+// Why a stroke was not executed, from the policy's state at the end of the trial:
+// refused_threshold (t0 came with the plan in force below the likelihood threshold),
+// refused_no_plan (the plan in force, if any, had no finite likelihood: the forecast failed or
+// gave no reachable hit), refused_waiting (a valid plan whose t0 never came), refused_loglik (log
+// H of the last plan in force of a trial that did not move; NaN otherwise), plans (planning
+// cycles started).
+void appendRefusal(const policies::ProMPPolicy& policy, TrialRecord* record) {
+  const bool moved = policy.executed();
+  const bool threshold = !moved && policy.refused();
+  const bool valid = policy.plan().valid;
+  record->push_back(double(threshold));
+  record->push_back(double(!moved && !threshold && !valid));
+  record->push_back(double(!moved && !threshold && valid));
+  record->push_back(!moved && valid ? policy.plan().log_likelihood : std::nan(""));
+  record->push_back(double(policy.planCount()));
+}
+
 struct TeacherRun {
   sim::EpisodeOutcome outcome;
   sim::EpisodeEnd end;
@@ -335,7 +354,11 @@ class TableTennis final : public Experiment {
         gun.number("elevation_rad", d.elevation_rad.mean),
         gun.number("elevation_spread_rad", d.elevation_rad.spread, 0.0));
     g.azimuth_rad = sim::Distribution::uniform(
-        d.azimuth_rad.mean, gun.number("azimuth_spread_rad", d.azimuth_rad.spread, 0.0));
+        gun.number("azimuth_rad", d.azimuth_rad.mean, -1.5, 1.5),
+        gun.number("azimuth_spread_rad", d.azimuth_rad.spread, 0.0));
+    // A gun moved sideways (thesis 4.4.4: the TVAE needs no retraining when the gun moves).
+    g.muzzle_W[0] = sim::Distribution::uniform(
+        gun.number("muzzle_x_m", d.muzzle_W[0].mean, -1.5, 1.5), d.muzzle_W[0].spread);
     g.topspin_radps = sim::Distribution::uniform(
         gun.number("topspin_radps", d.topspin_radps.mean),
         gun.number("topspin_spread_radps", d.topspin_radps.spread, 0.0));
@@ -358,6 +381,9 @@ class TableTennis final : public Experiment {
     t.ready_sd_rad = teacher.number("ready_sd_rad", t.ready_sd_rad, 0.0);
     t.hit.plane_distance_m = teacher.number("plane_distance_m", t.hit.plane_distance_m, 0.0);
     t.plane_distance_sd_m = teacher.number("plane_distance_sd_m", t.plane_distance_sd_m, 0.0);
+    t.timing_sd = teacher.number("timing_sd", t.timing_sd, 0.0, 1.0);
+    t.amplitude_sd = teacher.number("amplitude_sd", t.amplitude_sd, 0.0, 1.0);
+    t.noise_sd_rad = teacher.number("noise_sd_rad", t.noise_sd_rad, 0.0, 1.0);
     const Params bootstrap = p.section("bootstrap");
     bootstrap_resamples_ = static_cast<int>(bootstrap.integer("resamples", 0, 0, 1000000));
     bootstrap_trials_ = static_cast<int>(bootstrap.integer("sample_trials", 50, 1, 100000));
@@ -398,7 +424,12 @@ class TableTennis final : public Experiment {
             {"net_fault", MetricSpec::Kind::kRate},
             {"hit_phase", MetricSpec::Kind::kMean},
             {"obs_rate", MetricSpec::Kind::kMean},
-            {"obs_error_cm", MetricSpec::Kind::kMean}};
+            {"obs_error_cm", MetricSpec::Kind::kMean},
+            {"refused_threshold", MetricSpec::Kind::kRate},
+            {"refused_no_plan", MetricSpec::Kind::kRate},
+            {"refused_waiting", MetricSpec::Kind::kRate},
+            {"refused_loglik", MetricSpec::Kind::kMean},
+            {"plans", MetricSpec::Kind::kMean}};
   }
 
   void setOutputDirectory(const std::string& dir) override { out_dir_ = dir; }
@@ -431,9 +462,7 @@ class TableTennis final : public Experiment {
       const double m = set.mean_duration_s, s = std::max(set.sd_duration_s, 0.01);
       setup_.promp.durations_s = {m - s, m, m + s};
     }
-    forecaster_ = makePolicyForecaster(
-        setup_.forecaster, setup_.episode,
-        {setup_.vision.noise_m, setup_.vision.miss_prob, setup_.vision.outlier_prob});
+    forecaster_ = makePolicyForecaster(setup_.forecaster, setup_.episode, *vision_);
   }
 
   PreparedValues preparedValues() const override { return prepared_; }
@@ -489,7 +518,7 @@ class TableTennis final : public Experiment {
     if (setup_.policy == "teacher") {
       const TeacherRun run = runTeacher(setup_, rng, false);
       TrialRecord record = run.record;
-      record.insert(record.end(), {std::nan(""), std::nan(""), std::nan("")});
+      record.insert(record.end(), 8, std::nan(""));
       return record;
     }
     sim::EpisodeConfig episode_config = setup_.episode;
@@ -517,6 +546,7 @@ class TableTennis final : public Experiment {
     record.push_back(observer.frames() > 0 ? double(observer.positions()) / observer.frames()
                                            : std::nan(""));
     record.push_back(observer.positions() > 0 ? 100.0 * observer.meanErrorM() : std::nan(""));
+    appendRefusal(policy, &record);
     return record;
   }
 

@@ -21,10 +21,10 @@ TEST(PolicyBallModels, LearnedBallModelsDriveTheBestPolicy) {
   buffer << in.rdbuf();
   std::string config = buffer.str();
   // Only the trained gun setting (the sweep key has a dot, so it cannot be --set).
-  const std::string sweep = "gun.speed_mps: [6.0, 6.6]";
+  const std::string sweep = "gun.muzzle_x_m: [0.0, 0.3]";
   const auto at = config.find(sweep);
   ASSERT_NE(at, std::string::npos) << "configs/ball_models.yaml no longer sweeps " << sweep;
-  config.replace(at, sweep.size(), "gun.speed_mps: [6.0]");
+  config.replace(at, sweep.size(), "gun.muzzle_x_m: [0.0]");
   testing::TempDir dir;
   RunOptions options;
   options.config_path = path;
