@@ -314,6 +314,31 @@ DemoSet recordDemonstrations(const Setup& setup) {
   return set;
 }
 
+// The teacher's aim and its spread (policies/teacher_policy.h's TeacherConfig). `variability`
+// scales the three human-variability sds (timing_sd, amplitude_sd, noise_sd_rad) together, so
+// one sweep key moves the teacher from consistent (0) to more variable than stated (> 1).
+void readTeacher(const Params& teacher, policies::TeacherConfig* config) {
+  policies::TeacherConfig& t = *config;
+  const std::vector<double> target =
+      teacher.numbers("target_m", std::vector<double>{t.target_W.x(), t.target_W.y()});
+  if (target.size() != 2) teacher.fail("target_m", "expected [x, y] in metres");
+  t.target_W = Eigen::Vector3d(target[0], target[1], 0.0);
+  t.target_sd_m = teacher.number("target_sd_m", t.target_sd_m, 0.0);
+  t.flight_time_min_s = teacher.number("flight_time_min_s", t.flight_time_min_s, 0.05);
+  t.flight_time_max_s = teacher.number("flight_time_max_s", t.flight_time_max_s, t.flight_time_min_s);
+  t.swing_min_s = teacher.number("swing_min_s", t.swing_min_s, 0.05);
+  t.swing_max_s = teacher.number("swing_max_s", t.swing_max_s, t.swing_min_s);
+  t.follow_s = teacher.number("follow_s", t.follow_s, 0.05);
+  t.posture_sd_rad = teacher.number("posture_sd_rad", t.posture_sd_rad, 0.0);
+  t.ready_sd_rad = teacher.number("ready_sd_rad", t.ready_sd_rad, 0.0);
+  t.hit.plane_distance_m = teacher.number("plane_distance_m", t.hit.plane_distance_m, 0.0);
+  t.plane_distance_sd_m = teacher.number("plane_distance_sd_m", t.plane_distance_sd_m, 0.0);
+  const double v = teacher.number("variability", 1.0, 0.0, 10.0);
+  t.timing_sd = v * teacher.number("timing_sd", t.timing_sd, 0.0, 1.0);
+  t.amplitude_sd = v * teacher.number("amplitude_sd", t.amplitude_sd, 0.0, 1.0);
+  t.noise_sd_rad = v * teacher.number("noise_sd_rad", t.noise_sd_rad, 0.0, 1.0);
+}
+
 class TableTennis final : public Experiment {
  public:
   explicit TableTennis(const Params& p) {
@@ -364,26 +389,7 @@ class TableTennis final : public Experiment {
         gun.number("topspin_spread_radps", d.topspin_radps.spread, 0.0));
     g.sidespin_radps = sim::Distribution::uniform(
         d.sidespin_radps.mean, gun.number("sidespin_spread_radps", d.sidespin_radps.spread, 0.0));
-    // The teacher's aim and its spread (policies/teacher_policy.h's TeacherConfig).
-    const Params teacher = p.section("teacher");
-    policies::TeacherConfig& t = setup_.teacher;
-    const std::vector<double> target =
-        teacher.numbers("target_m", std::vector<double>{t.target_W.x(), t.target_W.y()});
-    if (target.size() != 2) teacher.fail("target_m", "expected [x, y] in metres");
-    t.target_W = Eigen::Vector3d(target[0], target[1], 0.0);
-    t.target_sd_m = teacher.number("target_sd_m", t.target_sd_m, 0.0);
-    t.flight_time_min_s = teacher.number("flight_time_min_s", t.flight_time_min_s, 0.05);
-    t.flight_time_max_s = teacher.number("flight_time_max_s", t.flight_time_max_s, t.flight_time_min_s);
-    t.swing_min_s = teacher.number("swing_min_s", t.swing_min_s, 0.05);
-    t.swing_max_s = teacher.number("swing_max_s", t.swing_max_s, t.swing_min_s);
-    t.follow_s = teacher.number("follow_s", t.follow_s, 0.05);
-    t.posture_sd_rad = teacher.number("posture_sd_rad", t.posture_sd_rad, 0.0);
-    t.ready_sd_rad = teacher.number("ready_sd_rad", t.ready_sd_rad, 0.0);
-    t.hit.plane_distance_m = teacher.number("plane_distance_m", t.hit.plane_distance_m, 0.0);
-    t.plane_distance_sd_m = teacher.number("plane_distance_sd_m", t.plane_distance_sd_m, 0.0);
-    t.timing_sd = teacher.number("timing_sd", t.timing_sd, 0.0, 1.0);
-    t.amplitude_sd = teacher.number("amplitude_sd", t.amplitude_sd, 0.0, 1.0);
-    t.noise_sd_rad = teacher.number("noise_sd_rad", t.noise_sd_rad, 0.0, 1.0);
+    readTeacher(p.section("teacher"), &setup_.teacher);
     const Params bootstrap = p.section("bootstrap");
     bootstrap_resamples_ = static_cast<int>(bootstrap.integer("resamples", 0, 0, 1000000));
     bootstrap_trials_ = static_cast<int>(bootstrap.integer("sample_trials", 50, 1, 100000));

@@ -194,5 +194,56 @@ TEST(PlanTeacherStroke, TrajectoryPutsTheRacketOnTheBallWithThePlannedVelocity) 
   EXPECT_EQ(again->q_hit_rad, stroke->q_hit_rad);
 }
 
+TEST(PlanTeacherStroke, HumanVariabilityChangesThePathButNotTheHit) {
+  TeacherConfig consistent;
+  TeacherConfig human = consistent;
+  human.timing_sd = 0.1;
+  human.amplitude_sd = 0.1;
+  human.noise_sd_rad = 0.05;
+  RobotState robot;
+  robot.q_rad = consistent.q_ready_rad;
+  std::mt19937_64 rng_a(9), rng_b(9);
+  const auto a = planTeacherStroke(consistent, launch(-6.2, 1.5), 0.0, robot, rng_a);
+  const auto b = planTeacherStroke(human, launch(-6.2, 1.5), 0.0, robot, rng_b);
+  ASSERT_TRUE(a.has_value());
+  ASSERT_TRUE(b.has_value());
+  // The same draws come first, so both aim at the same hit: pose and velocity at the hit time
+  // agree to the 500 Hz sampling's interpolation error (~1e-7 rad, 1e-4 rad/s; the bumps and
+  // their derivatives vanish at the hit).
+  EXPECT_EQ(a->hit.t_s, b->hit.t_s);
+  const JointSample ha = a->trajectory.at(a->hit.t_s), hb = b->trajectory.at(b->hit.t_s);
+  EXPECT_LT((ha.q_rad - hb.q_rad).norm(), 1e-6);
+  EXPECT_LT((ha.qd_radps - hb.qd_radps).norm(), 1e-3);
+  // ... but the swing starts at another time and from another posture, and its path differs
+  // mid-swing by far more than round-off (the draws' scale is 0.05 rad).
+  EXPECT_NE(a->t_start_s, b->t_start_s);
+  EXPECT_GT((a->q_start_rad - b->q_start_rad).norm(), 1e-3);
+  const double mid_a = 0.5 * (a->t_start_s + a->hit.t_s), mid_b = 0.5 * (b->t_start_s + b->hit.t_s);
+  EXPECT_GT((a->trajectory.at(mid_a).q_rad - b->trajectory.at(mid_b).q_rad).norm(), 1e-3);
+  // The extra terms draw only when switched on (16 normals here), so the streams part after.
+  EXPECT_NE(rng_a(), rng_b());
+}
+
+TEST(StrokeTrajectory, ShapeBumpsKeepTheJoinsSmooth) {
+  JointSample start;
+  start.q_rad = RobotJoints::Constant(0.1);
+  const RobotJoints q_hit = RobotJoints::Constant(0.5), qd_hit = RobotJoints::Constant(2.0);
+  const RobotJoints q_ready = RobotJoints::Zero();
+  const RobotJoints bump = RobotJoints::Constant(0.05);
+  const JointTrajectory plain =
+      strokeTrajectory(start, 0.0, q_hit, qd_hit, 0.4, 0.3, q_ready, 0.6, 0.002);
+  const JointTrajectory bumped = strokeTrajectory(start, 0.0, q_hit, qd_hit, 0.4, 0.3, q_ready,
+                                                  0.6, 0.002, 1.0, bump, -bump);
+  // At the start, the hit (t = 0.4 s) and the end of the follow-through (0.7 s) the bumps and their
+  // first derivatives are zero: equal up to the samples' interpolation error.
+  for (double t : {0.0, 0.4, 0.7}) {
+    EXPECT_LT((plain.at(t).q_rad - bumped.at(t).q_rad).norm(), 1e-6) << t;
+    EXPECT_LT((plain.at(t).qd_radps - bumped.at(t).qd_radps).norm(), 1e-3) << t;
+  }
+  // Mid-swing the bump is at its peak e sin^4(pi/2) = e; mid follow-through it is -e.
+  EXPECT_NEAR(bumped.at(0.2).q_rad(0) - plain.at(0.2).q_rad(0), 0.05, 1e-6);
+  EXPECT_NEAR(bumped.at(0.55).q_rad(0) - plain.at(0.55).q_rad(0), -0.05, 1e-6);
+}
+
 }  // namespace
 }  // namespace ttlab::policies
