@@ -23,8 +23,14 @@ params:
   # the Gaussian prior's mean) and aims at one region (target sd 5 cm, flight 0.55-0.6 s). With
   # the defaults (swing 0.35-0.45 s, follow 0.35 s, target sd 12 cm, flight 0.45-0.6 s) the
   # best cell returned 22/60 instead of 45/60 (development seed 7777; README).
+  # Human variability (thesis fig. 2.3; policies/teacher_policy.h): tempo timing_sd, size
+  # amplitude_sd and path shape noise_sd_rad, all 0 here (the consistent teacher). The gap as a
+  # function of them and of the number of demonstrations: configs/fig_2_11_variability.yaml
+  # (timing_sd 0.1 = the thesis's 0.4-0.6 s stroke durations; amplitude_sd 0.1 and
+  # noise_sd_rad 0.05 stated assumptions, swept at 0x, 1x and 3x).
   teacher: {swing_min_s: 0.4, swing_max_s: 0.4, follow_s: 0.4, target_sd_m: 0.05,
-            flight_time_min_s: 0.55, flight_time_max_s: 0.6}
+            flight_time_min_s: 0.55, flight_time_max_s: 0.6,
+            timing_sd: 0, amplitude_sd: 0, noise_sd_rad: 0}
   basis: {num_rbf: 8, rbf_width: 0.1, poly_degree: 1}
   replanning: true
   hit_prior: gaussian

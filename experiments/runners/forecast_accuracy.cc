@@ -8,7 +8,9 @@
 //            physics model knows the net, the networks have seen few such flights, and the
 //            few they get metres wrong dominate the plain mean), minus_physics_no_net_cm and
 //            its 95% interval minus_physics_ci95_{lo,hi}_cm (the model's error minus the
-//            physics model's on the same flights clear of the net), loglik_truth, n.
+//            physics model's on the same flights clear of the net), its sd, number of pairs
+//            and the flights a run needs for the interval to decide (minus_physics_sd_cm,
+//            minus_physics_n, minus_physics_flights_needed: addPairedDifference), loglik_truth, n.
 //   forecast_error_vs_observations (thesis fig. 4.4, configs/fig_4_4.yaml): mean error over the
 //            rest of the flight vs number of observed steps. Rows: dataset, model,
 //            observed_steps, mean_error_cm, mean_error_no_net_cm (as forecast_error_vs_horizon).
@@ -232,6 +234,23 @@ struct ForecastBench {
   }
 };
 
+// The paired difference's columns: mean, 95% t interval, sd, n, and the flights clear of the net
+// a run needs for its 95% interval to exclude zero with 80% power if mean and sd are the true
+// ones: ((z_0.975 + z_0.8) sd / mean)^2 (normal approximation; how the report run is sized).
+void addPairedDifference(const std::vector<double>& diff, ResultRow* row) {
+  const Interval ci = diff.size() >= 2 ? meanInterval(diff) : Interval{kNaN, kNaN};
+  const double m = diff.empty() ? kNaN : mean(diff);
+  const double sd = diff.size() >= 2 ? stddev(diff) : kNaN;
+  constexpr double kZ = 1.959964 + 0.841621;
+  row->add("minus_physics_no_net_cm", m);
+  row->add("minus_physics_ci95_lo_cm", ci.lo);
+  row->add("minus_physics_ci95_hi_cm", ci.hi);
+  row->add("minus_physics_sd_cm", sd);
+  row->add("minus_physics_n", static_cast<double>(diff.size()));
+  row->add("minus_physics_flights_needed",
+           m != 0 && std::isfinite(sd) ? std::ceil(std::pow(kZ * sd / m, 2)) : kNaN);
+}
+
 class ErrorVsHorizon final : public Experiment {
  public:
   ErrorVsHorizon(ForecastSetup setup, int observed, std::vector<int> horizons)
@@ -309,10 +328,7 @@ class ErrorVsHorizon final : public Experiment {
             if (std::isfinite(a) && std::isfinite(b) && t[net_col] == 0.0) diff.push_back(a - b);
           }
         }
-        const Interval ci = diff.size() >= 2 ? meanInterval(diff) : Interval{kNaN, kNaN};
-        row.add("minus_physics_no_net_cm", diff.empty() ? kNaN : mean(diff));
-        row.add("minus_physics_ci95_lo_cm", ci.lo);
-        row.add("minus_physics_ci95_hi_cm", ci.hi);
+        addPairedDifference(diff, &row);
         row.add("loglik_truth", ll.empty() ? kNaN : mean(ll));
         row.add("n", static_cast<double>(err.size()));
         rows.push_back(row);

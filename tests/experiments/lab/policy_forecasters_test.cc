@@ -1,5 +1,5 @@
-// Tests for experiments/lab/policy_forecasters.h (LatticeForecaster; the factory runs in
-// policy_ball_models_test.cc).
+// Tests for experiments/lab/policy_forecasters.h (LatticeForecaster and the recorded flights; the
+// factory runs in table_tennis_ball_models_test.cc).
 #include "experiments/lab/policy_forecasters.h"
 
 #include <gmock/gmock.h>
@@ -7,6 +7,8 @@
 
 #include <cmath>
 #include <memory>
+
+#include "sim/episode.h"
 
 namespace ttlab::experiments {
 namespace {
@@ -71,6 +73,47 @@ TEST(LatticeForecasterTest, RejectsAGridBeyondTheHorizon) {
               ThrowsMessage<std::invalid_argument>(HasSubstr("the linear covers steps [0, 100)")));
   EXPECT_THAT([&] { lattice.forecast(obs, ForecastGrid{0.4, 0.01, 5}, 0, rng); },
               ThrowsMessage<std::invalid_argument>(HasSubstr("from the first observation at 0.5 s")));
+}
+
+// Valid entries of recorded flights and the highest entry's z (the ball is cut below min_z_m).
+std::pair<int, double> validEntries(const std::vector<SampledTrajectory>& flights) {
+  int valid = 0;
+  double min_z = 1e9;
+  for (const SampledTrajectory& f : flights) {
+    for (const Eigen::Vector3d& p : f.p_WBall_m) {
+      if (!std::isfinite(p.x())) continue;
+      ++valid;
+      min_z = std::min(min_z, p.z());
+    }
+  }
+  return {valid, min_z};
+}
+
+TEST(RecordGunFlightsTest, FlightsAreSeenThroughTheCellsVision) {
+  const sim::EpisodeConfig episode;
+  PolicyVisionConfig geometric;
+  geometric.mode = VisionMode::kGeometric;
+  geometric.detection_miss_prob = 0.05;
+  geometric.detection_outlier_prob = 0.05;
+  const PolicyVision seen(geometric);
+  const auto flights = recordGunFlights(episode, seen, 2, 1.0, 0.6, 5);
+  ASSERT_EQ(flights.size(), 2u);
+  ASSERT_EQ(flights[0].size(), 181);  // 1 s at 180 Hz from the launch, both ends
+  const auto [valid, min_z] = validEntries(flights);
+  // The cameras see the ball over most of its flight above the table (consensus and tracker drop
+  // some frames: at least half of the 2 x 181 entries; measured 320).
+  EXPECT_GT(valid, 181);
+  // Entries only while the true ball is above 0.6 m, up to the vision's error (1.3 px ~ 1 cm).
+  EXPECT_GT(min_z, 0.55);
+  // Every detection dropped: the cameras report nothing, so nothing is recorded. The truth + noise
+  // stand-in the flights came from before ignores the cameras and would record positions here.
+  geometric.detection_miss_prob = 1.0;
+  const PolicyVision blind(geometric);
+  EXPECT_EQ(validEntries(recordGunFlights(episode, blind, 2, 1.0, 0.6, 5)).first, 0);
+  PolicyVisionConfig truth;
+  truth.detection_miss_prob = 1.0;  // a geometric key: ignored in truth_noise mode
+  const PolicyVision stand_in(truth);
+  EXPECT_GT(validEntries(recordGunFlights(episode, stand_in, 2, 1.0, 0.6, 5)).first, 181);
 }
 
 }  // namespace

@@ -45,8 +45,10 @@ class Fig43Test : public ::testing::Test {
     for (const ResultRow& row : s.rows) {
       const std::string key = testing::columnText(row, "dataset") + "/" + testing::columnText(row, "model") + "/" +
                               std::to_string(std::lround(testing::columnNumber(row, "horizon_steps")));
-      for (const char* column : {"mean_error_cm", "mean_error_no_net_cm", "median_error_cm",
-                                 "loglik_truth"}) {
+      for (const char* column :
+           {"mean_error_cm", "mean_error_no_net_cm", "median_error_cm", "loglik_truth",
+            "minus_physics_no_net_cm", "minus_physics_ci95_lo_cm", "minus_physics_ci95_hi_cm",
+            "minus_physics_sd_cm", "minus_physics_n", "minus_physics_flights_needed"}) {
         values_[std::string(column) + "/" + key] = testing::columnNumber(row, column);
       }
     }
@@ -110,6 +112,34 @@ TEST_F(Fig43Test, TvaeMedianStaysNearPhysicsAtEveryHorizon) {
   // The mean over the flights clear of the net is reported.
   for (const char* d : {"nospin", "spin"}) {
     EXPECT_TRUE(std::isfinite(errorNoNet(d, "tvae", 150))) << d;
+  }
+}
+
+TEST_F(Fig43Test, PairedDifferenceToPhysicsAtEveryHorizon) {
+  for (int h : {1, 5, 10, 20, 40, 60, 80, 100, 120, 150}) {
+    for (const char* d : {"nospin", "spin"}) {
+      // Physics minus itself: zero on every flight.
+      EXPECT_EQ(value("minus_physics_no_net_cm", d, "physics", h), 0.0) << d << " " << h;
+      EXPECT_EQ(value("minus_physics_sd_cm", d, "physics", h), 0.0) << d << " " << h;
+      const double n = value("minus_physics_n", d, "tvae", h);
+      const double m = value("minus_physics_no_net_cm", d, "tvae", h);
+      const double sd = value("minus_physics_sd_cm", d, "tvae", h);
+      const double lo = value("minus_physics_ci95_lo_cm", d, "tvae", h);
+      const double hi = value("minus_physics_ci95_hi_cm", d, "tvae", h);
+      ASSERT_GE(n, 20) << d << " " << h;  // most of the 30 flights are clear of the net
+      // Paired on the same flights: the mean difference is the difference of the means over
+      // the flights clear of the net (both models forecast every one of them), to round-off.
+      EXPECT_NEAR(m, errorNoNet(d, "tvae", h) - errorNoNet(d, "physics", h), 1e-9) << d << h;
+      // A t interval around the mean: half-width t_{n-1} sd / sqrt(n), t between the normal's
+      // 1.96 and t_{19,0.975} = 2.09.
+      EXPECT_NEAR(0.5 * (lo + hi), m, 1e-9) << d << " " << h;
+      const double t = 0.5 * (hi - lo) / (sd / std::sqrt(n));
+      EXPECT_GT(t, 1.959) << d << " " << h;
+      EXPECT_LT(t, 2.094) << d << " " << h;
+      // The sizing rule: ((1.96 + 0.84) sd / mean)^2 flights, rounded up.
+      EXPECT_NEAR(value("minus_physics_flights_needed", d, "tvae", h),
+                  std::ceil(std::pow(2.801585 * sd / m, 2)), 1.0) << d << " " << h;
+    }
   }
 }
 
