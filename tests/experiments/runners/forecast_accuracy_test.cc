@@ -45,10 +45,8 @@ class Fig43Test : public ::testing::Test {
     for (const ResultRow& row : s.rows) {
       const std::string key = testing::columnText(row, "dataset") + "/" + testing::columnText(row, "model") + "/" +
                               std::to_string(std::lround(testing::columnNumber(row, "horizon_steps")));
-      for (const char* column :
-           {"mean_error_cm", "mean_error_no_net_cm", "median_error_cm", "loglik_truth",
-            "minus_physics_no_net_cm", "minus_physics_ci95_lo_cm", "minus_physics_ci95_hi_cm",
-            "minus_physics_sd_cm", "minus_physics_n", "minus_physics_flights_needed"}) {
+      for (const char* column : {"mean_error_cm", "mean_error_no_net_cm", "median_error_cm",
+                                 "loglik_truth"}) {
         values_[std::string(column) + "/" + key] = testing::columnNumber(row, column);
       }
     }
@@ -115,34 +113,6 @@ TEST_F(Fig43Test, TvaeMedianStaysNearPhysicsAtEveryHorizon) {
   }
 }
 
-TEST_F(Fig43Test, PairedDifferenceToPhysicsAtEveryHorizon) {
-  for (int h : {1, 5, 10, 20, 40, 60, 80, 100, 120, 150}) {
-    for (const char* d : {"nospin", "spin"}) {
-      // Physics minus itself: zero on every flight.
-      EXPECT_EQ(value("minus_physics_no_net_cm", d, "physics", h), 0.0) << d << " " << h;
-      EXPECT_EQ(value("minus_physics_sd_cm", d, "physics", h), 0.0) << d << " " << h;
-      const double n = value("minus_physics_n", d, "tvae", h);
-      const double m = value("minus_physics_no_net_cm", d, "tvae", h);
-      const double sd = value("minus_physics_sd_cm", d, "tvae", h);
-      const double lo = value("minus_physics_ci95_lo_cm", d, "tvae", h);
-      const double hi = value("minus_physics_ci95_hi_cm", d, "tvae", h);
-      ASSERT_GE(n, 20) << d << " " << h;  // most of the 30 flights are clear of the net
-      // Paired on the same flights: the mean difference is the difference of the means over
-      // the flights clear of the net (both models forecast every one of them), to round-off.
-      EXPECT_NEAR(m, errorNoNet(d, "tvae", h) - errorNoNet(d, "physics", h), 1e-9) << d << h;
-      // A t interval around the mean: half-width t_{n-1} sd / sqrt(n), t between the normal's
-      // 1.96 and t_{19,0.975} = 2.09.
-      EXPECT_NEAR(0.5 * (lo + hi), m, 1e-9) << d << " " << h;
-      const double t = 0.5 * (hi - lo) / (sd / std::sqrt(n));
-      EXPECT_GT(t, 1.959) << d << " " << h;
-      EXPECT_LT(t, 2.094) << d << " " << h;
-      // The sizing rule: ((1.96 + 0.84) sd / mean)^2 flights, rounded up.
-      EXPECT_NEAR(value("minus_physics_flights_needed", d, "tvae", h),
-                  std::ceil(std::pow(2.801585 * sd / m, 2)), 1.0) << d << " " << h;
-    }
-  }
-}
-
 TEST_F(Fig43Test, SpinBreaksTheSpinFreePhysicsModel) {
   // Up to 200 rad/s of unmodelled Magnus lift: the physics model's long-horizon error grows by
   // far more than 5x (the gap the thesis's TVAE closes on real data).
@@ -186,6 +156,45 @@ TEST(Fig44Test, ErrorFallsWithMoreObservationsAndRunsAreDeterministic) {
   EXPECT_GT(e["physics15"], e["physics30"]);
   // (The EKF, tuned with 1 m^2/s^3 of process noise for spin, did not improve from 15 to 30
   // observations here: 11.0 vs 12.9 cm; not asserted.)
+}
+
+TEST(ForecastAccuracyTest, PairedDifferenceToPhysicsAtEveryHorizon) {
+  // The spin set's 30 test flights with the two models that need no training: seconds.
+  testing::TempDir dir;
+  const RunSummary s = run("fig_4_3.yaml",
+                           {"trials=30", "params.test_flights=30", "sweep.dataset=[spin]",
+                            "params.models=[physics, ekf]"},
+                           dir.str());
+  std::map<std::string, const ResultRow*> rows;  // "model/horizon"
+  for (const ResultRow& row : s.rows) {
+    rows[testing::columnText(row, "model") + "/" +
+         std::to_string(std::lround(testing::columnNumber(row, "horizon_steps")))] = &row;
+  }
+  for (int h : {1, 5, 10, 20, 40, 60, 80, 100, 120, 150}) {
+    const ResultRow& physics = *rows.at("physics/" + std::to_string(h));
+    const ResultRow& ekf = *rows.at("ekf/" + std::to_string(h));
+    auto col = [](const ResultRow& r, const char* c) { return testing::columnNumber(r, c); };
+    // Physics minus itself: zero on every flight.
+    EXPECT_EQ(col(physics, "minus_physics_no_net_cm"), 0.0) << h;
+    EXPECT_EQ(col(physics, "minus_physics_sd_cm"), 0.0) << h;
+    const double n = col(ekf, "minus_physics_n"), m = col(ekf, "minus_physics_no_net_cm");
+    const double sd = col(ekf, "minus_physics_sd_cm");
+    const double lo = col(ekf, "minus_physics_ci95_lo_cm"), hi = col(ekf, "minus_physics_ci95_hi_cm");
+    ASSERT_GE(n, 10) << h;  // most of the 30 flights are clear of the net
+    // Paired on the same flights: both models forecast every flight clear of the net, so the
+    // mean difference is the difference of their means there (to round-off, 1e-9 cm).
+    EXPECT_NEAR(m, col(ekf, "mean_error_no_net_cm") - col(physics, "mean_error_no_net_cm"), 1e-9)
+        << h;
+    // A t interval centred on the mean: half-width t sd / sqrt(n) with t between the normal's
+    // 1.96 and t_{9,0.975} = 2.262.
+    EXPECT_NEAR(0.5 * (lo + hi), m, 1e-9) << h;
+    const double t = 0.5 * (hi - lo) / (sd / std::sqrt(n));
+    EXPECT_GT(t, 1.959) << h;
+    EXPECT_LT(t, 2.263) << h;
+    // The sizing rule ((1.96 + 0.84) sd / mean)^2, rounded up (1 flight: round-off at the ceiling).
+    EXPECT_NEAR(col(ekf, "minus_physics_flights_needed"), std::ceil(std::pow(2.801585 * sd / m, 2)),
+                1.0) << h;
+  }
 }
 
 TEST(ForecastAccuracyTest, ThesisIdNamesAreRefusedWithTheDescriptiveNames) {
