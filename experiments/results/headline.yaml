@@ -24,8 +24,8 @@ rows:
   - {artefact: "Table 3.2: consensus time, Algorithm 7, 30 cameras (ms)", result: table_3_2,
      config: configs/table_3_2.yaml, row: {consensus: alg7, cameras: 30}, column: run_time_ms}
   - {artefact: "Section 4.4.4: hit rate with the ball ProMP (trained gun)", result: ball_models,
-     config: configs/ball_models.yaml, row: {forecaster: promp, gun.speed_mps: 6.0},
+     config: configs/ball_models.yaml, row: {forecaster: promp, gun.muzzle_x_m: 0.0},
      column: hit_rate}
   - {artefact: "Section 4.4.4: hit rate with the TVAE (trained gun)", result: ball_models,
-     config: configs/ball_models.yaml, row: {forecaster: tvae, gun.speed_mps: 6.0},
+     config: configs/ball_models.yaml, row: {forecaster: tvae, gun.muzzle_x_m: 0.0},
      column: hit_rate}
