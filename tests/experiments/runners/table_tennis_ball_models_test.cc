@@ -21,10 +21,10 @@ TEST(PolicyBallModels, LearnedBallModelsDriveTheBestPolicy) {
   buffer << in.rdbuf();
   std::string config = buffer.str();
   // Only the trained gun setting (the sweep key has a dot, so it cannot be --set).
-  const std::string sweep = "gun.speed_mps: [6.0, 6.6]";
+  const std::string sweep = "gun.muzzle_x_m: [0.0, 0.3]";
   const auto at = config.find(sweep);
   ASSERT_NE(at, std::string::npos) << "configs/ball_models.yaml no longer sweeps " << sweep;
-  config.replace(at, sweep.size(), "gun.speed_mps: [6.0]");
+  config.replace(at, sweep.size(), "gun.muzzle_x_m: [0.0]");
   testing::TempDir dir;
   RunOptions options;
   options.config_path = path;
@@ -58,6 +58,16 @@ TEST(PolicyBallModels, LearnedBallModelsDriveTheBestPolicy) {
   // reach the policy at all (lattice interpolation, horizon): the policy moves for some ball,
   // instead of refusing every one, as it did while the grid left the TVAE's horizon.
   EXPECT_LT(testing::columnNumber(*cells.at("tvae"), "refused"), 1.0);
+  // Every ball the policy did not move for has exactly one reason (threshold, no plan, t0 never
+  // came): the reasons' rates add up to the refusal rate (12 trials: exact in binary up to
+  // round-off, 1e-9).
+  for (const auto& [name, row] : cells) {
+    EXPECT_NEAR(testing::columnNumber(*row, "refused_threshold") +
+                    testing::columnNumber(*row, "refused_no_plan") +
+                    testing::columnNumber(*row, "refused_waiting"),
+                testing::columnNumber(*row, "refused"), 1e-9)
+        << name;
+  }
 }
 
 }  // namespace
