@@ -37,6 +37,8 @@ struct ControlOutput {
 class ArmController {
  public:
   ArmController(const World& world, int arm, const ArmGains& gains = {});
+  // The same controller for a WAM in another scene (sim/coffee_world.h), given its ids in `model`.
+  ArmController(const mjModel* model, const ArmIds& ids, const ArmGains& gains = {});
   ~ArmController();
   ArmController(const ArmController&) = delete;
   ArmController& operator=(const ArmController&) = delete;
@@ -44,10 +46,13 @@ class ArmController {
   // Computes the torque for the world's current measured state and writes it to the arm's
   // actuators. Allocates nothing.
   ControlOutput update(World& world, const DesiredJoints& desired);
+  // For the second constructor: `model` is the one it was built from, `data` its state.
+  ControlOutput update(const mjModel* model, mjData* data, const DesiredJoints& desired);
   int arm() const { return arm_; }
 
  private:
   int arm_;
+  ArmIds ids_;
   ArmGains gains_;
   mjModel* inverse_model_ = nullptr;
   mjData* inverse_ = nullptr;
