@@ -44,7 +44,7 @@
       <geom contype="4" conaffinity="1" group="1" friction="0.35 0.005 0.0001" solref="0.002 1" rgba="0.15 0.15 0.15 1"/>
     </default>
     <default class="bean">
-      <geom contype="1" conaffinity="1" group="1" condim="4" friction="0.4 0.01 0.0001" solref="0.002 1" mass="0.00015" rgba="0.3 0.17 0.08 1"/>
+      <geom contype="1" conaffinity="1" group="1" condim="6" friction="0.4 0.01 0.002" solref="0.002 1" mass="0.00015" rgba="0.3 0.17 0.08 1"/>
     </default>
   </default>
 
