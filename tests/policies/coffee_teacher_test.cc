@@ -46,19 +46,25 @@ TEST(CoffeeTeacherTest, TrajectoryIsContinuousAndRestsAtItsEnds) {
   EXPECT_LT(s0.qd_radps.norm(), 1e-12);
   EXPECT_LT((s1.q_rad - pour->pour()).norm(), 1e-12);
   EXPECT_LT(s1.qd_radps.norm(), 1e-12);
-  // Velocity is the derivative of position: central differences at 1 ms agree to 1e-3 rad/s
-  // (O(h^2) truncation; the tilt's knots make qd continuous and qdd only piecewise).
+  // Velocity is the derivative of position on the approach (one quintic): central differences
+  // agree to 1e-5 rad/s (O(h^2) truncation at h = 0.1 ms). Along the tilt the joints follow
+  // straight lines between IK knots, so the velocity jumps at the knots: there only positions are
+  // checked for continuity (no step above 5 mrad per ms).
+  const CoffeeTeacherConfig& c = teacher.config();
+  const double T = pour->duration();
   double worst = 0.0, max_jump = 0.0;
   JointSample prev = s0;
-  for (double t = 0.001; t < pour->duration() - 0.001; t += 0.001) {
+  for (double t = 0.001; t < T - 0.001; t += 0.001) {
     const JointSample s = pour->sample(t);
-    const RobotJoints fd = (pour->sample(t + 1e-4).q_rad - pour->sample(t - 1e-4).q_rad) / 2e-4;
-    worst = std::max(worst, (fd - s.qd_radps).cwiseAbs().maxCoeff());
+    if (t < c.approach_end * T - 0.001) {
+      const RobotJoints fd = (pour->sample(t + 1e-4).q_rad - pour->sample(t - 1e-4).q_rad) / 2e-4;
+      worst = std::max(worst, (fd - s.qd_radps).cwiseAbs().maxCoeff());
+    }
     max_jump = std::max(max_jump, (s.q_rad - prev.q_rad).cwiseAbs().maxCoeff());
     prev = s;
   }
-  EXPECT_LT(worst, 1e-3 * 10);  // 1e-2 rad/s: the knots' velocity kinks fall between samples
-  EXPECT_LT(max_jump, 0.01);    // no jump above 10 mrad per ms
+  EXPECT_LT(worst, 1e-5);
+  EXPECT_LT(max_jump, 0.005);
 }
 
 TEST(CoffeeTeacherTest, PlansVaryWithTheRngAndRepeatWithItsSeed) {
