@@ -22,8 +22,10 @@
 // Metrics: success (every bean in the chamber `settle_s` after the primitive ends) on T1..Tn
 // (training_success), on V1..V10 (validation_success) and on T(n+1)..T10 (other_training_success,
 // which the thesis also tried); dangerous (an arm or spoon geom touched the table, grinder or
-// machine); the beans' fraction in the chamber; the reported position's error. NaN where a trial
-// is not in the set.
+// machine); the beans' fraction in the chamber; the reported position's error; no_plan (the
+// cameras found no ball, or the teacher no IK solution); unstable (MuJoCo reported a diverging
+// step and reset the state: such a trial fails, as no bean is left in the chamber). NaN where a
+// trial is not in the set.
 #include <Eigen/Cholesky>
 #include <cmath>
 #include <fstream>
@@ -198,7 +200,7 @@ class CoffeePouring final : public Experiment {
     return {{"training_success", K::kRate},      {"validation_success", K::kRate},
             {"other_training_success", K::kRate}, {"dangerous", K::kRate},
             {"beans_in_chamber", K::kMean},       {"report_error_mm", K::kMean},
-            {"no_plan", K::kRate}};
+            {"no_plan", K::kRate},                {"unstable", K::kRate}};
   }
 
   void setOutputDirectory(const std::string& dir) override { out_dir_ = dir; }
@@ -351,7 +353,8 @@ TrialRecord CoffeePouring::runTrial(std::int64_t trial, std::mt19937_64& rng) co
           dangerous ? 1.0 : 0.0,
           plan ? static_cast<double>(world.beansInChamber()) / world.numBeans() : 0.0,
           report_error_mm,
-          plan ? 0.0 : 1.0};
+          plan ? 0.0 : 1.0,
+          world.warningCount() > 0 ? 1.0 : 0.0};
 }
 
 TTLAB_REGISTER_EXPERIMENT("coffee_pouring",
