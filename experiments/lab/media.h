@@ -18,6 +18,8 @@ class FrameRenderer {
  public:
   virtual ~FrameRenderer() = default;
   virtual void render(mjData* data, std::vector<sim::CameraImage>& frames) = 0;
+  virtual void renderRegions(mjData* data, const std::vector<sim::PixelRect>& regions,
+                             std::vector<sim::CameraImage>& frames) = 0;
   virtual int numCameras() const = 0;
   virtual const std::vector<int>& cameraIds() const = 0;
 };

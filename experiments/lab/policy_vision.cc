@@ -276,7 +276,7 @@ bool VisionObserver::setGateRegions(double t_s) {
   const PolicyVisionConfig& c = vision_.config();
   Cameras& cams = *cameras_;
   if (c.mode != VisionMode::kRendered || !c.regions || !tracker_ || !tracker_->tracking() ||
-      cams.video.isOpened()) {
+      cams.video) {
     return false;
   }
   // The tracker's own gating forecast for this frame (BallTracker::update).

@@ -35,7 +35,7 @@ class RenderedLab {
   ~RenderedLab();
 
   sim::World& world() { return *world_; }
-  sim::Renderer& renderer() { return *renderer_; }
+  FrameRenderer& renderer() { return *renderer_; }
   const vision::CameraRig& rig() const { return rig_; }
 
   // Arms at home, the ball at rest at p_W; renders every camera into `images` (reused).

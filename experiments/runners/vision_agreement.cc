@@ -78,8 +78,9 @@
 
 #include "core/check.h"
 #include "experiments/harness/experiment.h"
-#include "experiments/lab/forecast_vision.h"
 #include "experiments/harness/stats.h"
+#include "experiments/lab/forecast_vision.h"
+#include "experiments/lab/media.h"
 #include "experiments/lab/policy_vision.h"
 #include "experiments/lab/vision_rendered.h"
 #include "core/random.h"

@@ -35,6 +35,10 @@ class OsMesaRenderer final : public FrameRenderer {
   void render(mjData* data, std::vector<sim::CameraImage>& frames) override {
     renderer_.render(data, frames);
   }
+  void renderRegions(mjData* data, const std::vector<sim::PixelRect>& regions,
+                     std::vector<sim::CameraImage>& frames) override {
+    renderer_.renderRegions(data, regions, frames);
+  }
   int numCameras() const override { return renderer_.numCameras(); }
   const std::vector<int>& cameraIds() const override { return renderer_.cameraIds(); }
 
