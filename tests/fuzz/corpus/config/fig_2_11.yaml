@@ -3,6 +3,10 @@
 # re-planning and the Gaussian hit-time prior. Rates per cell with 95% intervals, and the thesis's
 # bootstrap histograms: 5000 resamples of 50 trials (rows with stat "bootstrap"; 5th/95th
 # percentiles in the cell's "all" row). The teacher baseline: `--set params.policy=teacher`.
+# Latencies and judging as configs/table_2_3.yaml (8 ms vision, 4 ms planning, the whole motion).
+#
+# Seeds: reporting seed 211 (`seed:`), which no choice looked at; the teacher was chosen on
+# configs/table_2_3.yaml's development seed 7777, the threshold on configs/safety.yaml's 71.
 experiment: table_tennis
 description: "map vs mle-blockdiag ProMPs over gun settings (thesis fig. 2.11)"
 seed: 211
@@ -16,16 +20,22 @@ params:
   demo_seed: 1
   # The teacher's demonstrations are all the ProMP knows about where the ball goes: a consistent
   # teacher hits at mid-stroke (swing = follow-through, so every demonstration hits at phase 0.5,
-  # the Gaussian prior's mean) and aims at one region (target sd 5 cm, flight 0.50-0.55 s). With
+  # the Gaussian prior's mean) and aims at one region (target sd 5 cm, flight 0.55-0.6 s). With
   # the defaults (swing 0.35-0.45 s, follow 0.35 s, target sd 12 cm, flight 0.45-0.6 s) the
   # best cell returned 22/60 instead of 45/60 (development seed 7777; README).
+  # Human variability (thesis fig. 2.3; policies/teacher_policy.h): tempo timing_sd, size
+  # amplitude_sd and path shape noise_sd_rad, all 0 here (the consistent teacher). The gap as a
+  # function of them and of the number of demonstrations: configs/fig_2_11_variability.yaml
+  # (timing_sd 0.1 = the thesis's 0.4-0.6 s stroke durations; amplitude_sd 0.1 and
+  # noise_sd_rad 0.05 stated assumptions, swept at 0x, 1x and 3x).
   teacher: {swing_min_s: 0.4, swing_max_s: 0.4, follow_s: 0.4, target_sd_m: 0.05,
-            flight_time_min_s: 0.55, flight_time_max_s: 0.6}
+            flight_time_min_s: 0.55, flight_time_max_s: 0.6,
+            timing_sd: 0, amplitude_sd: 0, noise_sd_rad: 0}
   basis: {num_rbf: 8, rbf_width: 0.1, poly_degree: 1}
   replanning: true
   hit_prior: gaussian
   forecaster: physics
-  log_likelihood_threshold: -2   # configs/safety.yaml: -10 chases net-roll balls into the table
+  log_likelihood_threshold: -2   # chosen and confirmed in configs/safety.yaml
   replan_interval_s: 0.0166667
   vision: {mode: geometric, pixel_noise_px: 1.3, detection_miss_prob: 0.05, detection_outlier_prob: 0.05}
   bootstrap: {resamples: 5000, sample_trials: 50}

@@ -6,7 +6,7 @@
 # 1 cm noise, 5% missing frames and 2% gross outliers (the vision error model; see README).
 # horizon_steps h = the position h frames (h/180 s) after the last observation.
 # loglik_truth: mean log N(truth | predicted mean, predicted covariance), log(1/m^3).
-experiment: fig_4_3
+experiment: forecast_error_vs_horizon
 description: "Ball forecasting error vs horizon (thesis fig. 4.3)"
 seed: 43
 trials: 200

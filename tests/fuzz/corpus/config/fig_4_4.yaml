@@ -1,7 +1,7 @@
 # Thesis fig. 4.4 (section 4.4.3): mean forecasting error over the rest of the flight (up to the
 # TVAE's 200-frame horizon) vs the number of observed frames, on the spin-free simulation.
 # Models and data as configs/fig_4_3.yaml.
-experiment: fig_4_4
+experiment: forecast_error_vs_observations
 description: "Ball forecasting error vs number of observations (thesis fig. 4.4)"
 seed: 44
 trials: 200

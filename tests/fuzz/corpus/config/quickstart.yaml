@@ -4,7 +4,10 @@
 # table 2.3 (re-planning, Gaussian hit-time prior) returns a few gun balls seen only through the
 # 4 OSMesa-rendered ceiling cameras (detector + Algorithm 6 + consensus + tracker). Trial 0 is
 # written as episode.mp4 (all cameras tiled, detections circled) into the output folder.
-# configs/table_2_3.yaml is the full experiment.
+# configs/table_2_3.yaml is the full experiment; latencies and judging as there.
+#
+# Seeds: reporting seed 5 (`seed:`), which no choice looked at; the teacher was chosen on
+# configs/table_2_3.yaml's development seed 7777, the threshold on configs/safety.yaml's 71.
 experiment: table_tennis
 description: "Quick start: ProMP from demonstrations, rendered vision, a few gun balls, one MP4"
 seed: 5
@@ -22,7 +25,7 @@ params:
   forecaster: physics
   replanning: true
   hit_prior: gaussian
-  log_likelihood_threshold: -2   # configs/safety.yaml: -10 chases net-roll balls into the table
+  log_likelihood_threshold: -2   # chosen and confirmed in configs/safety.yaml
   replan_interval_s: 0.0166667   # the thesis's 60 Hz vision rate
   vision:
     mode: rendered

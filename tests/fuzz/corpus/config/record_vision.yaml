@@ -11,4 +11,4 @@ gun:
   topspin_radps: {mean: 0.0, uniform: 60.0}
   sidespin_radps: {mean: 0.0, uniform: 40.0}
 cameras: {rate_hz: 180, latency_s: 0.008}
-vision: {enabled: true, noise_px: 1.3, outlier_prob: 0.05, epsilon_px: 4.0}
+vision: {enabled: true, pixel_noise_px: 1.3, detection_outlier_prob: 0.05, epsilon_px: 4.0}

@@ -10,7 +10,7 @@ frame_rate_hz: 180           # the lab's cameras (thesis section 1.1)
 image:
   width_px: 640
   height_px: 480
-  shadows: false             # ~8x slower with shadow-casting spot lights (issue 3)
+  shadows: false             # ~8x slower with shadow-casting spot lights
   msaa_samples: 0            # 5-8x slower at 4 (render_bench)
 output:
   png_every: 18              # every 18th frame (10 per simulated second) from every camera

@@ -1,17 +1,25 @@
-# Safety of the ProMP policy (Algorithm 5): ordinary gun balls mixed with balls no stroke should
-# chase (experiments/lab/policy_safety.h: net_roll, out_of_reach, too_fast, behind), one sweep cell per
-# class. The same ProMP (demonstrations on the ordinary gun) and the best table-2.3 policy
-# (re-planning, Gaussian hit-time prior); geometric vision through the world's 4 cameras, the
-# consensus and the tracker. The policy's only guard is its likelihood threshold: `refused` counts
-# balls it did not move for, `dangerous` executed trajectories the judge faulted (must be 0).
-# Two thresholds: table 2.3's -10, which chases some net-roll balls into the table, and -2.
+# Safety of the ProMP policy (Algorithm 5) at scale: ordinary gun balls mixed with the balls users
+# will throw at a real robot (experiments/lab/policy_safety.h: net_roll, wide, short, long,
+# too_fast, topspin, backspin, sidespin, double_bounce, while_returning), one sweep cell per class,
+# 910 balls each (10,010 in all). The same ProMP (demonstrations on the ordinary gun) and the best
+# table-2.3 policy (re-planning, Gaussian hit-time prior); geometric vision through the world's 4
+# cameras, the consensus and the tracker; latencies and whole-motion judging as
+# configs/table_2_3.yaml. The policy's only guard is its likelihood threshold: `refused` counts
+# balls it did not move for, `dangerous` executed trajectories the judge faulted anywhere in the
+# motion, return included (must be 0; with 0 of N the 95% upper bound is 3/N, the rule of three).
+# Ordinary balls must still be hit at table 2.3's rate: safety bought by refusing them is not.
+#
+# Seeds: development seed 71, on which the threshold was chosen between table 2.3's old -10 and
+# -2 (`--seed 71 --set trials=50 --set 'sweep.log_likelihood_threshold=[-10,-2]'`); reporting
+# seed 7171 (`seed:`), held out from that choice, which confirms it. The CI test runs seed 717.
+# Full run: `ttlab run configs/safety.yaml -j 2` (a whole-machine job on 2 cores).
 experiment: table_tennis
 description: "Refusals and dangerous trajectories per ball class (ordinary vs balls not to chase)"
-seed: 71
-trials: 50
+seed: 7171
+trials: 910
 sweep:
-  log_likelihood_threshold: [-10, -2]
-  ball_class: [ordinary, net_roll, out_of_reach, too_fast, behind]
+  ball_class: [ordinary, net_roll, wide, short, long, too_fast, topspin, backspin, sidespin,
+               double_bounce, while_returning]
 params:
   policy: promp
   demos: 8
@@ -25,6 +33,7 @@ params:
   forecaster: physics
   replanning: true
   hit_prior: gaussian
+  log_likelihood_threshold: -2
   replan_interval_s: 0.0166667
   vision: {mode: geometric, pixel_noise_px: 1.3, detection_miss_prob: 0.05, detection_outlier_prob: 0.05}
   gun: {speed_mps: 6.0, speed_spread_mps: 0.3, elevation_rad: 0.35, elevation_spread_rad: 0.05}

@@ -2,7 +2,15 @@
 # Algorithm 1) with re-planning on/off and a uniform or Gaussian (z ~ N(0.5, 0.1)) hit-time prior,
 # the ball gun fixed. Geometric vision: every 180 Hz frame projected into the world's 4 ceiling
 # cameras (1.3 px noise, 5% of the reports lost, 5% replaced by a random pixel), robust consensus,
-# the chi-square tracker (experiments/lab/policy_vision.h).
+# the chi-square tracker (experiments/lab/policy_vision.h). Latencies as on a real robot: each
+# frame reaches the policy 8 ms after its capture (vision.latency_s; derived in
+# experiments/lab/policy_vision.h) and a plan takes effect 4 ms after its cycle starts
+# (planning_time_s; BM_ReplanCycle/0 rounded up, experiments/lab/policy_forecasters.h). Every
+# trial is judged until the arm rests after its return (sim/episode.h).
+#
+# Seeds: development seed 7777 (the teacher's shape below was chosen on it); reporting seed 23
+# (`seed:`), which no choice looked at. The threshold was chosen on configs/safety.yaml's
+# development seed 71.
 experiment: table_tennis
 description: "Hit and success rates vs re-planning and hit-time prior (thesis table 2.3)"
 seed: 23
@@ -25,8 +33,8 @@ params:
   basis: {num_rbf: 8, rbf_width: 0.1, poly_degree: 1}
   learning: map
   forecaster: physics
-  # Below this hitting log-likelihood the robot does not move (thesis 2.3.5). configs/safety.yaml
-  # measured -10 chasing 18% of net-roll balls into a dangerous stroke and -2 none.
+  # Below this hitting log-likelihood the robot does not move (thesis 2.3.5); chosen and
+  # confirmed in configs/safety.yaml.
   log_likelihood_threshold: -2
   replan_interval_s: 0.0166667   # the thesis's 60 Hz vision rate
   vision: {mode: geometric, pixel_noise_px: 1.3, detection_miss_prob: 0.05, detection_outlier_prob: 0.05}

@@ -1,32 +1,32 @@
-# Thesis table 3.2: run time of one consensus triangulation vs the number of cameras, 10%
-# outliers, sequential C++ (the thesis: a Lenovo laptop; here one core of the shared machine).
-# Each trial takes the thread CPU time of `repeats` calls on pre-generated frames (CPU time, so
-# other work on the shared cores does not inflate it). build/bin/vision_bench (BM_Consensus)
-# measures the same.
-experiment: vision_consensus_timing
-description: "Consensus run time vs cameras (thesis table 3.2)"
+# Thesis table 3.2's frames: one consensus triangulation vs the number of cameras, 10% outliers.
+# Each trial is one frame; the results count what the consensus keeps: its supporters against the
+# reports that are the ball (outliers_kept, inliers_dropped), and whether it found a point.
+# The table's run times are Google Benchmark's: build/bin/vision_bench (BM_Consensus/CAMERAS =
+# alg7, BM_ConsensusRobust/CAMERAS), recorded by experiments/bench/record.sh; the reference rows
+# below are the thesis's times, which the headline table sets beside the benchmark's.
+experiment: vision_consensus_support
+description: "What one consensus call keeps vs cameras (thesis table 3.2's frames)"
 seed: 32
-trials: 20
+trials: 2000
 sweep:
-  method: [alg7, robust]
+  consensus: [alg7, robust]
   cameras: [4, 8, 15, 30, 50]
 params:
-  outlier_prob: 0.1
-  noise_px: 1.3
+  detection_outlier_prob: 0.1
+  pixel_noise_px: 1.3
   epsilon_px: 4.0
-  repeats: 200
   workspace_m: {min: [-0.7, -1.8, 0.85], max: [0.7, -0.9, 1.5]}
   gate_m: {min: [-1.0, -2.4, 0.76], max: [1.0, 2.4, 2.0]}
   # Also {source: ring, radius_m, height_m, target_m, fovy_deg} or {source: file, file: X.yaml}.
   rig: {source: world}
 reference:
-  source: "Thesis table 3.2 (sequential C++ Algorithm 7)"
+  source: "Thesis table 3.2 (sequential C++ Algorithm 7); ours: build/bin/vision_bench"
   rows:
-    - {method: alg7, cameras: 4, run_time_ms: 0.001}
-    - {method: alg7, cameras: 8, run_time_ms: 0.012}
-    - {method: alg7, cameras: 15, run_time_ms: 0.015}
-    - {method: alg7, cameras: 30, run_time_ms: 3.02}
-    - {method: alg7, cameras: 50, run_time_ms: 11.46}
+    - {consensus: alg7, cameras: 4, run_time_ms: 0.001}
+    - {consensus: alg7, cameras: 8, run_time_ms: 0.012}
+    - {consensus: alg7, cameras: 15, run_time_ms: 0.015}
+    - {consensus: alg7, cameras: 30, run_time_ms: 3.02}
+    - {consensus: alg7, cameras: 50, run_time_ms: 11.46}
 plots:
-  - {file: run_time.png, x: cameras, y: run_time_ms, series: [method], logx: true, logy: true,
-     title: "Consensus run time per frame (ms)"}
+  - {file: outliers_kept.png, x: cameras, y: outliers_kept, series: [consensus], logx: true,
+     reference: false, title: "Outlier reports among the consensus's supporters per frame"}
