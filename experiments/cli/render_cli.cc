@@ -177,31 +177,37 @@ class Mosaic {
   cv::Mat picture_;
 };
 
-int renderEpisode(const std::string& config_path, const std::string& out_dir) {
-  const RenderJob job = readJob(config_path);
-  std::string cameras_mjcf;
+// The job's episode: its rig (if generated), timestep, frame rate and duration, reset from its
+// seed, with the job's ball placed.
+std::unique_ptr<sim::Episode> makeEpisode(const RenderJob& job) {
+  sim::EpisodeConfig episode_config;
   if (job.num_cameras > 0) {
     sim::CeilingRigOptions rig;
     rig.num_cameras = job.num_cameras;
     rig.width_px = job.render.width_px;
     rig.height_px = job.render.height_px;
-    cameras_mjcf = sim::rigToMjcf(sim::makeCeilingRig(rig));
+    episode_config.world.cameras_mjcf = sim::rigToMjcf(sim::makeCeilingRig(rig));
   }
-  sim::EpisodeConfig episode_config;
   episode_config.world.models_dir = job.models_dir;
-  episode_config.world.cameras_mjcf = cameras_mjcf;
   episode_config.world.timestep_s = job.timestep_s;
   episode_config.cameras.rate_hz = job.frame_rate_hz;
   episode_config.max_duration_s = job.duration_s;
   episode_config.run_full_duration = true;
-  sim::Episode episode(episode_config);
+  auto episode = std::make_unique<sim::Episode>(episode_config);
   std::mt19937_64 rng = makeRng(job.seed, {});
-  episode.reset(rng);
-  sim::World& world = episode.world();
+  episode->reset(rng);
   if (job.ball) {
-    world.setBall(*job.ball);
-    world.forward();
+    episode->world().setBall(*job.ball);
+    episode->world().forward();
   }
+  return episode;
+}
+
+int renderEpisode(const std::string& config_path, const std::string& out_dir) {
+  const RenderJob job = readJob(config_path);
+  const std::unique_ptr<sim::Episode> episode_owner = makeEpisode(job);
+  sim::Episode& episode = *episode_owner;
+  sim::World& world = episode.world();
   const mjModel* model = world.model();
 
   fs::create_directories(fs::path(out_dir) / "png");

@@ -305,6 +305,16 @@ void finishRecordShard(RecordShard& part, const ShardSpec& shard) {
   writeFileAtomically(part.out_dir + "/provenance.json", provenance.dump(2) + "\n");
 }
 
+// One row of launches.csv (its header is in runRecord).
+std::vector<std::string> launchRow(int trajectory, std::size_t frames, const BallState& l,
+                                   const BounceSummary& bounces) {
+  return {std::to_string(trajectory), std::to_string(frames), formatNumber(l.p_W.x()),
+          formatNumber(l.p_W.y()), formatNumber(l.p_W.z()), formatNumber(l.v_W.x()),
+          formatNumber(l.v_W.y()), formatNumber(l.v_W.z()), formatNumber(l.w_W.x()),
+          formatNumber(l.w_W.y()), formatNumber(l.w_W.z()), std::to_string(bounces.count),
+          formatNumber(bounces.first_x_m), formatNumber(bounces.first_y_m)};
+}
+
 // With `shard`, only that shard's consecutive trajectory ids, into DATASET/shards/I-of-N/ (with its
 // plan.json and provenance.json); `ttlab merge DATASET` concatenates them.
 int runRecord(const std::string& config_path, const std::string& dataset_dir,
@@ -370,12 +380,7 @@ int runRecord(const std::string& config_path, const std::string& dataset_dir,
     for (const sim::ContactEvent& e : episode.world().stepEvents()) events.push_back(e);
     const BounceSummary bounces = writeFrameRows(n, vision_on, events, &records, &frames_csv);
     total_frames += static_cast<long>(records.size());
-    const BallState& l = launch.ball;
-    launches_csv.row({std::to_string(n), std::to_string(records.size()), formatNumber(l.p_W.x()),
-                      formatNumber(l.p_W.y()), formatNumber(l.p_W.z()), formatNumber(l.v_W.x()),
-                      formatNumber(l.v_W.y()), formatNumber(l.v_W.z()), formatNumber(l.w_W.x()),
-                      formatNumber(l.w_W.y()), formatNumber(l.w_W.z()), std::to_string(bounces.count),
-                      formatNumber(bounces.first_x_m), formatNumber(bounces.first_y_m)});
+    launches_csv.row(launchRow(n, records.size(), launch.ball, bounces));
     if ((n + 1) % 100 == 0 || n + 1 == end) {
       std::fprintf(stderr, "\rttlab record: %d/%d trajectories", n + 1 - first, end - first);
     }

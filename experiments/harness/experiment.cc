@@ -74,6 +74,20 @@ bool ExperimentRegistry::addRenamed(const std::string& old_name, const std::stri
   return add(std::move(info));
 }
 
+bool ExperimentRegistry::addReplaced(const std::string& old_name, const std::string& new_name,
+                                     const std::string& because) {
+  ExperimentInfo info;
+  info.name = old_name;
+  info.description = "replaced: " + new_name;
+  info.renamed_to = new_name;
+  info.replaced_because = because;
+  info.factory = [old_name, new_name, because](const Params& p) -> std::unique_ptr<Experiment> {
+    p.fail("", "experiment \"" + old_name + "\" was replaced: " + because +
+                   "; use experiment: " + new_name);
+  };
+  return add(std::move(info));
+}
+
 const ExperimentInfo* ExperimentRegistry::find(const std::string& name) const {
   for (const ExperimentInfo& info : infos_) {
     if (info.name == name) return &info;

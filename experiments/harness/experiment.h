@@ -89,6 +89,8 @@ struct ExperimentInfo {
   // Non-empty: `name` is an old name of this experiment. Its factory refuses every config with
   // an error naming the new one, and names() leaves it out.
   std::string renamed_to;
+  // Non-empty for an old experiment whose results moved elsewhere: says where (the error shows it).
+  std::string replaced_because;
 };
 
 // Registry of runners, filled by TTLAB_REGISTER_EXPERIMENT at static-initialisation time.
@@ -97,6 +99,10 @@ class ExperimentRegistry {
   static ExperimentRegistry& instance();
   bool add(ExperimentInfo info);
   bool addRenamed(const std::string& old_name, const std::string& new_name);
+  // An old experiment replaced by `new_name` and what `because` says (e.g. "its times are
+  // build/bin/promp_bench (...)").
+  bool addReplaced(const std::string& old_name, const std::string& new_name,
+                   const std::string& because);
   const ExperimentInfo* find(const std::string& name) const;
   std::vector<std::string> names() const;
 

@@ -161,8 +161,10 @@ void readTopLevel(const Params& top, ResolvedConfig* config) {
   // Refused here rather than by the old name's factory, so that the error is located at the
   // `experiment:` value and not at `params:`.
   if (!config->runner->renamed_to.empty()) {
-    top.fail("experiment", "experiment \"" + config->experiment +
-                               "\" was renamed: use experiment: " + config->runner->renamed_to);
+    const std::string& because = config->runner->replaced_because;
+    top.fail("experiment", "experiment \"" + config->experiment + "\" was " +
+                               (because.empty() ? "renamed: " : "replaced: " + because + "; ") +
+                               "use experiment: " + config->runner->renamed_to);
   }
   config->description = top.string("description", config->runner->description);
   config->seed = static_cast<std::uint64_t>(top.integer("seed", 1, 0));

@@ -74,14 +74,9 @@ TTLAB_REGISTER_EXPERIMENT(
     [](const Params& p) { return std::make_unique<ConditioningAccuracyExperiment>(p); });
 
 // The timing runner of table 2.1 is refused with what replaced it.
-static const bool kLatencyReplaced = ExperimentRegistry::instance().add(
-    {"promp_latency", "replaced: promp_conditioning_accuracy and build/bin/promp_bench",
-     [](const Params& p) -> std::unique_ptr<Experiment> {
-       p.fail("", "experiment \"promp_latency\" was replaced: its times are build/bin/promp_bench "
-                  "(BM_ConditionJointSpace, BM_ConditionTaskSpace); use experiment: "
-                  "promp_conditioning_accuracy for its results");
-     },
-     "promp_conditioning_accuracy"});
+static const bool kPrompLatencyReplaced = ExperimentRegistry::instance().addReplaced(
+    "promp_latency", "promp_conditioning_accuracy",
+    "its times are build/bin/promp_bench (BM_ConditionJointSpace, BM_ConditionTaskSpace)");
 
 }  // namespace
 }  // namespace ttlab::experiments

@@ -71,14 +71,9 @@ TTLAB_REGISTER_EXPERIMENT(
     "Table 3.2's frames: what one consensus call keeps, supporters vs true detections, vs cameras",
     [](const Params& p) { return std::make_unique<ConsensusSupport>(p); });
 // The timing runner of table 3.2 is refused with what replaced it.
-static const bool kTimingReplaced = ExperimentRegistry::instance().add(
-    {"vision_consensus_timing", "replaced: vision_consensus_support and build/bin/vision_bench",
-     [](const Params& p) -> std::unique_ptr<Experiment> {
-       p.fail("", "experiment \"vision_consensus_timing\" was replaced: its times are "
-                  "build/bin/vision_bench (BM_Consensus, BM_ConsensusRobust); use experiment: "
-                  "vision_consensus_support for its results");
-     },
-     "vision_consensus_support"});
+static const bool kVisionConsensusTimingReplaced = ExperimentRegistry::instance().addReplaced(
+    "vision_consensus_timing", "vision_consensus_support",
+    "its times are build/bin/vision_bench (BM_Consensus, BM_ConsensusRobust)");
 
 }  // namespace
 }  // namespace ttlab::experiments

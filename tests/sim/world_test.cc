@@ -294,6 +294,68 @@ void driveArm(World& world, int arm, const ArmVector& q0, const ArmVector& qd, d
   world.setArmState(arm, q0 + qd * t, qd);
 }
 
+// Arm a's shot of trial 0, 1 or 2: fire at the blade centre against its normal, from 0.3 m:
+// 24 m/s with an oblique component and spin (trial 1, 2), plus a swinging racket in trial 2.
+struct RacketShot {
+  BallState ball;
+  ArmVector qd = ArmVector::Zero();
+  Vector3d n_toward_ball;  // face side the ball comes from
+};
+
+RacketShot racketShot(const RacketFrame& f, int trial) {
+  RacketShot shot;
+  const Vector3d side = f.normal.cross(Vector3d::UnitZ()).normalized();
+  const double n_side = f.normal.dot(Vector3d(0, -1, 0)) < 0 ? 1.0 : -1.0;
+  shot.n_toward_ball = n_side * f.normal;
+  Vector3d dir = -shot.n_toward_ball;
+  if (trial >= 1) dir = (dir + 0.3 * side).normalized();
+  shot.ball.v_W = 24.0 * dir;
+  shot.ball.w_W = trial >= 1 ? Vector3d(50, -80, 120) : Vector3d::Zero();
+  shot.ball.p_W = f.center - 0.3 * dir;
+  if (trial == 2) {
+    // Swing the elbow and wrist so the blade moves ~10 m/s along its normal towards a 14 m/s
+    // ball (joints 4 and 6 move the blade centre 0.44 and 0.23 m/rad along the normal).
+    shot.qd[3] = 15.0 * n_side;
+    shot.qd[5] = 15.0 * n_side;
+    shot.ball.v_W = 14.0 * dir;
+    shot.ball.p_W = f.center - 0.1 * dir;
+  }
+  return shot;
+}
+
+// The racket face geom's linear and angular velocity and its position at the hit step's start.
+struct FaceMotion {
+  Vector3d v, w, p;
+};
+
+// The world's ball after the hit step equals the impulse model applied to the vacuum flight from
+// `prev` (the last state before the hit), with the face's material velocity at the contact
+// point, then flight to the end of the step.
+void expectImpulseModelStep(const World& world, const BallState& prev, const ContactEvent& hit,
+                            const FaceMotion& face, double dt, int trial) {
+  const double t_start = world.time() - dt;
+  const double tau = hit.t_s - t_start;
+  const Vector3d g(0, 0, -9.81);
+  BallState at = prev;
+  at.p_W = prev.p_W + prev.v_W * tau + 0.5 * g * tau * tau;
+  at.v_W = prev.v_W + g * tau;
+  // The blade's material point met at the impact was at p_contact - u tau at the step's start.
+  const Vector3d p_contact = at.p_W - 0.02 * hit.n_W;
+  Vector3d u = face.v + face.w.cross(p_contact - face.p);
+  u = face.v + face.w.cross(p_contact - u * tau - face.p);
+  const BallState out = bounce(world.ballParams(), racketSurface(), at, hit.n_W, u).state;
+  const double rest = dt - tau;
+  const Vector3d v_end = out.v_W + g * rest;
+  const BallState end = world.ball();
+  // 2% of speed and spin as the issue asks (spin floor 1 rad/s for the spin-free trial).
+  EXPECT_LT((end.v_W - v_end).norm(), 0.02 * v_end.norm()) << "dt " << dt << " trial " << trial;
+  EXPECT_LT((end.w_W - out.w_W).norm(), 0.02 * std::max(1.0, out.w_W.norm()));
+  // Tangential velocity relative to the racket, separately.
+  const Vector3d vt_model = (v_end - u) - (v_end - u).dot(hit.n_W) * hit.n_W;
+  const Vector3d vt_world = (end.v_W - u) - (end.v_W - u).dot(hit.n_W) * hit.n_W;
+  EXPECT_LT((vt_world - vt_model).norm(), 0.02 * std::max(0.1, vt_model.norm()));
+}
+
 TEST_F(WorldTest, RacketHitsFollowTheImpulseModelWithoutTunnelling) {
   for (double dt : {0.001, 0.002}) {
     WorldConfig config;
@@ -303,27 +365,10 @@ TEST_F(WorldTest, RacketHitsFollowTheImpulseModelWithoutTunnelling) {
     const ArmVector q0 = world.armQ(0);
     for (int trial = 0; trial < 3; ++trial) {
       world.resetHome();
-      const RacketFrame f = racketFrame(world, 0);
-      // Fire at the blade centre against its normal, from 0.3 m: 24 m/s with an oblique
-      // component and spin (trial 1, 2), plus a swinging racket in trial 2.
-      const Vector3d side = f.normal.cross(Vector3d::UnitZ()).normalized();
-      const double n_side = f.normal.dot(Vector3d(0, -1, 0)) < 0 ? 1.0 : -1.0;
-      const Vector3d n_toward_ball = n_side * f.normal;  // face side the ball comes from
-      Vector3d dir = -n_toward_ball;
-      if (trial >= 1) dir = (dir + 0.3 * side).normalized();
-      BallState s;
-      s.v_W = 24.0 * dir;
-      s.w_W = trial >= 1 ? Vector3d(50, -80, 120) : Vector3d::Zero();
-      s.p_W = f.center - 0.3 * dir;
-      ArmVector qd = ArmVector::Zero();
-      if (trial == 2) {
-        // Swing the elbow and wrist so the blade moves ~10 m/s along its normal towards a 14 m/s
-        // ball (joints 4 and 6 move the blade centre 0.44 and 0.23 m/rad along the normal).
-        qd[3] = 15.0 * n_side;
-        qd[5] = 15.0 * n_side;
-        s.v_W = 14.0 * dir;
-        s.p_W = f.center - 0.1 * dir;
-      }
+      const RacketShot shot = racketShot(racketFrame(world, 0), trial);
+      const BallState& s = shot.ball;
+      const ArmVector& qd = shot.qd;
+      const Vector3d& n_toward_ball = shot.n_toward_ball;
       world.setBall(s);
       ContactEvent hit;
       bool found = false;
@@ -348,31 +393,7 @@ TEST_F(WorldTest, RacketHitsFollowTheImpulseModelWithoutTunnelling) {
         }
       }
       ASSERT_TRUE(found) << "dt " << dt << " trial " << trial;
-      // The impulse model applied to the vacuum flight from the last state before the hit, with
-      // the face's material velocity at the contact point; then flight to the end of the step.
-      {
-        const double t_start = world.time() - dt;
-        const double tau = hit.t_s - t_start;
-        const Vector3d g(0, 0, -9.81);
-        BallState at = prev;
-        at.p_W = prev.p_W + prev.v_W * tau + 0.5 * g * tau * tau;
-        at.v_W = prev.v_W + g * tau;
-        // The blade's material point met at the impact was at p_contact - u tau at the step's start.
-        const Vector3d p_contact = at.p_W - 0.02 * hit.n_W;
-        Vector3d u = face_v + face_w.cross(p_contact - face_p);
-        u = face_v + face_w.cross(p_contact - u * tau - face_p);
-        const BallState out = bounce(world.ballParams(), racketSurface(), at, hit.n_W, u).state;
-        const double rest = dt - tau;
-        const Vector3d v_end = out.v_W + g * rest;
-        const BallState end = world.ball();
-        // 2% of speed and spin as the issue asks (spin floor 1 rad/s for the spin-free trial).
-        EXPECT_LT((end.v_W - v_end).norm(), 0.02 * v_end.norm()) << "dt " << dt << " trial " << trial;
-        EXPECT_LT((end.w_W - out.w_W).norm(), 0.02 * std::max(1.0, out.w_W.norm()));
-        // Tangential velocity relative to the racket, separately.
-        const Vector3d vt_model = (v_end - u) - (v_end - u).dot(hit.n_W) * hit.n_W;
-        const Vector3d vt_world = (end.v_W - u) - (end.v_W - u).dot(hit.n_W) * hit.n_W;
-        EXPECT_LT((vt_world - vt_model).norm(), 0.02 * std::max(0.1, vt_model.norm()));
-      }
+      expectImpulseModelStep(world, prev, hit, {face_v, face_w, face_p}, dt, trial);
       EXPECT_EQ(hit.arm, 0);
       const Vector3d ball_end = world.ball().p_W;
       // Racket velocity at the contact point, from the event's geometry: relative normal velocity

@@ -113,8 +113,9 @@ TEST_F(SlurmTest, FourShardsThroughSbatchMergeToTheFilesOfALocalRun) {
 
 TEST_F(SlurmTest, AShardCancelledMidRunIsResubmittedAndCompletesTheSameFiles) {
   TempDir dir;
-  // Every shard runs for seconds, so the cancel lands mid-run.
-  const std::string slow = " --set trials=6000 --set 'sweep.cameras=[8, 15]' ";
+  // Every shard runs for about 5 s (30,000 trials of 0.17 ms each on one core), so the cancel,
+  // 0.5 s after the task starts, lands mid-run.
+  const std::string slow = " --set trials=60000 --set 'sweep.cameras=[8, 15]' ";
   ASSERT_EQ(runTtlab("run " + kConfig + slow + "--out " + (dir / "local") + " -q --jobs 2").code,
             0);
   const std::string out = dir / "cluster";
