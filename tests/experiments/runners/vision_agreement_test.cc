@@ -60,33 +60,9 @@ std::map<std::string, std::vector<std::string>> trialRows(const std::string& out
   return rows;
 }
 
-TEST(VisionAgreementTest, GeometricRecoversItsParametersAndRenderedShowsTheDetector) {
-  testing::TempDir dir;
-  const std::string dataset = recordSpinFlights(dir, 2);
-  // The detector of prepare() with train_frames 6 (`ttlab train detector --source rendered`
-  // writes the same classifier), trained once for both runs below.
-  const testing::CommandResult trained = testing::runTtlab(
-      "train detector --source rendered --train 6 --test 1 --seed 1 --out " + (dir / "ball.txt"));
-  ASSERT_EQ(trained.code, 0) << trained.output;
-  // Every third frame of 270 slots: 90 per flight, 2 flights (~140 frames with the ball before
-  // the floor, ~560 rendered images).
-  const RunSummary s =
-      run(dataset, dir / "ball.txt", dir / "out", 180, "[rendered, rendered_region, geometric]", 2);
-  ASSERT_EQ(s.rows.size(), 3u);
-  const ResultRow& rendered = s.rows[0];
-  const ResultRow& region = s.rows[1];
-  const ResultRow& geometric = s.rows[2];
-  ASSERT_EQ(testing::columnText(rendered, "pipeline"), "rendered");
-  ASSERT_EQ(testing::columnText(region, "pipeline"), "rendered_region");
-  ASSERT_EQ(testing::columnText(geometric, "pipeline"), "geometric");
-  using testing::columnNumber;
-  // Same flights and frames, same cameras.
-  EXPECT_EQ(columnNumber(rendered, "flights"), 2.0);
-  EXPECT_GT(columnNumber(rendered, "frames"), 100.0);
-  EXPECT_EQ(columnNumber(rendered, "frames"), columnNumber(geometric, "frames"));
-  EXPECT_EQ(columnNumber(rendered, "in_view_rate"), columnNumber(geometric, "in_view_rate"));
-  EXPECT_GT(columnNumber(rendered, "in_view_rate"), 0.8);
+using testing::columnNumber;
 
+void expectGeometricRecoversItsParameters(const ResultRow& geometric) {
   // The geometric row measures what it simulated (1.3 px, 5% outliers, 5% misses). ~520 in-view
   // camera-frames: the per-axis sigma is estimated to ~3% (1 sd), so 0.15 px is > 3 sd; the
   // outlier and miss estimates have sds of ~0.01 and ~0.016, so 0.04 and 0.06 are ~4 sd.
@@ -98,7 +74,9 @@ TEST(VisionAgreementTest, GeometricRecoversItsParametersAndRenderedShowsTheDetec
   EXPECT_NEAR(columnNumber(geometric, "px_bias_v_px"), 0.0, 0.15);
   // Median of a 2D Gaussian's radius: 1.177 sigma = 1.53 px (same 10% tolerance as sigma).
   EXPECT_NEAR(columnNumber(geometric, "px_error_median"), 1.177 * 1.3, 0.15);
+}
 
+void expectRenderedShowsTheDetector(const ResultRow& rendered, const ResultRow& geometric) {
   // The rendered detector (full run: 0.26 px median error, 89% of the in-view views found): its
   // median pixel error is below the ball radius (~4 px) and below the geometric noise; it finds
   // the ball in most views. The bounds fail if the detector is untrained, mis-aligned with the
@@ -120,7 +98,9 @@ TEST(VisionAgreementTest, GeometricRecoversItsParametersAndRenderedShowsTheDetec
     EXPECT_GE(columnNumber(*row, "position_rate_ci95_hi"), columnNumber(*row, "position_rate"));
   }
   EXPECT_LT(columnNumber(rendered, "error_median_cm"), columnNumber(geometric, "error_median_cm"));
+}
 
+void expectRegionsLoseNothing(const ResultRow& region, const ResultRow& rendered) {
   // Tracked regions lose nothing: the same frames, the ball inside the region in nearly every
   // in-view camera-frame, the detection rate inside the full path's 95% interval, no more
   // outliers (a region can only remove false detections elsewhere in the image) and the same
@@ -140,6 +120,37 @@ TEST(VisionAgreementTest, GeometricRecoversItsParametersAndRenderedShowsTheDetec
   // Re-acquisition is counted per camera; both rendered paths see the same events (the same
   // frames, hidden and out-of-view marks).
   EXPECT_EQ(columnNumber(region, "reacquire_events"), columnNumber(rendered, "reacquire_events"));
+}
+
+TEST(VisionAgreementTest, GeometricRecoversItsParametersAndRenderedShowsTheDetector) {
+  testing::TempDir dir;
+  const std::string dataset = recordSpinFlights(dir, 2);
+  // The detector of prepare() with train_frames 6 (`ttlab train detector --source rendered`
+  // writes the same classifier), trained once for both runs below.
+  const testing::CommandResult trained = testing::runTtlab(
+      "train detector --source rendered --train 6 --test 1 --seed 1 --out " + (dir / "ball.txt"));
+  ASSERT_EQ(trained.code, 0) << trained.output;
+  // Every third frame of 270 slots: 90 per flight, 2 flights (~140 frames with the ball before
+  // the floor, ~560 rendered images).
+  const RunSummary s =
+      run(dataset, dir / "ball.txt", dir / "out", 180, "[rendered, rendered_region, geometric]", 2);
+  ASSERT_EQ(s.rows.size(), 3u);
+  const ResultRow& rendered = s.rows[0];
+  const ResultRow& region = s.rows[1];
+  const ResultRow& geometric = s.rows[2];
+  ASSERT_EQ(testing::columnText(rendered, "pipeline"), "rendered");
+  ASSERT_EQ(testing::columnText(region, "pipeline"), "rendered_region");
+  ASSERT_EQ(testing::columnText(geometric, "pipeline"), "geometric");
+  // Same flights and frames, same cameras.
+  EXPECT_EQ(columnNumber(rendered, "flights"), 2.0);
+  EXPECT_GT(columnNumber(rendered, "frames"), 100.0);
+  EXPECT_EQ(columnNumber(rendered, "frames"), columnNumber(geometric, "frames"));
+  EXPECT_EQ(columnNumber(rendered, "in_view_rate"), columnNumber(geometric, "in_view_rate"));
+  EXPECT_GT(columnNumber(rendered, "in_view_rate"), 0.8);
+
+  expectGeometricRecoversItsParameters(geometric);
+  expectRenderedShowsTheDetector(rendered, geometric);
+  expectRegionsLoseNothing(region, rendered);
 
   // Thread count: the first 30 rendered frames again on one thread (one OSMesa context instead
   // of two) give the same per-frame records, digit for digit.
