@@ -246,10 +246,6 @@ bool CoffeeWorld::armTouchesObstacle() const {
   return false;
 }
 
-int CoffeeWorld::warningCount() const {
-  int n = 0;
-  for (int i = 0; i < mjNWARNING; ++i) n += data_->warning[i].number;
-  return n;
-}
+int CoffeeWorld::warningCount() const { return mujocoWarningCount(*data_); }
 
 }  // namespace ttlab::sim

@@ -429,10 +429,12 @@ bool World::ballOnFloor() const {
   return false;
 }
 
-int World::warningCount() const {
+int mujocoWarningCount(const mjData& data) {
   int n = 0;
-  for (int i = 0; i < mjNWARNING; ++i) n += data_->warning[i].number;
+  for (int i = 0; i < mjNWARNING; ++i) n += data.warning[i].number;
   return n;
 }
+
+int World::warningCount() const { return mujocoWarningCount(*data_); }
 
 }  // namespace ttlab::sim

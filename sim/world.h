@@ -39,6 +39,9 @@ using ArmVector = Eigen::Matrix<double, kArmDofs, 1>;
 // The checkout's models/ folder (scene.xml and its includes), fixed at build time.
 std::string defaultModelsDir();
 
+// MuJoCo warnings raised so far in `data` (all kinds: instability, contact buffer, ...).
+int mujocoWarningCount(const mjData& data);
+
 struct WorldConfig {
   std::string models_dir = defaultModelsDir();  // directory holding scene.xml and its includes
   // If non-empty, the complete text of a <mujoco> file that replaces models/cameras.xml (served

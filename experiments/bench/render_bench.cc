@@ -71,6 +71,16 @@ double processCpuSeconds() {
   return now.tv_sec + 1e-9 * now.tv_nsec;
 }
 
+// Images per wall second and per CPU second of `cameras` images per iteration, and the real-time
+// factor against the 180 Hz cameras.
+void setImageCounters(benchmark::State& state, double cameras, double cpu_s) {
+  state.counters["images_per_s"] =
+      benchmark::Counter(cameras * state.iterations(), benchmark::Counter::kIsRate);
+  state.counters["realtime_x_180Hz"] =
+      benchmark::Counter(state.iterations() / 180.0, benchmark::Counter::kIsRate);
+  state.counters["images_per_cpu_s"] = cameras * state.iterations() / cpu_s;
+}
+
 void renderCameras(benchmark::State& state, ttlab::sim::RenderOptions options) {
   Scene& lab = scene();
   ttlab::sim::Renderer renderer(lab.model, options);
@@ -83,11 +93,7 @@ void renderCameras(benchmark::State& state, ttlab::sim::RenderOptions options) {
   }
   const double cpu_s = processCpuSeconds() - cpu_start_s;
   const double cameras = renderer.numCameras();
-  state.counters["images_per_s"] =
-      benchmark::Counter(cameras * state.iterations(), benchmark::Counter::kIsRate);
-  state.counters["realtime_x_180Hz"] =
-      benchmark::Counter(state.iterations() / 180.0, benchmark::Counter::kIsRate);
-  state.counters["images_per_cpu_s"] = cameras * state.iterations() / cpu_s;
+  setImageCounters(state, cameras, cpu_s);
   state.SetLabel(std::to_string(renderer.numCameras()) + " cameras " +
                  std::to_string(options.width_px) + "x" + std::to_string(options.height_px));
 }
@@ -214,11 +220,7 @@ void renderInFlight(benchmark::State& state, int side_px, bool detect) {
   }
   const double cpu_s = processCpuSeconds() - cpu_start_s;
   const double cameras = renderer.numCameras();
-  state.counters["images_per_s"] =
-      benchmark::Counter(cameras * state.iterations(), benchmark::Counter::kIsRate);
-  state.counters["realtime_x_180Hz"] =
-      benchmark::Counter(state.iterations() / 180.0, benchmark::Counter::kIsRate);
-  state.counters["images_per_cpu_s"] = cameras * state.iterations() / cpu_s;
+  setImageCounters(state, cameras, cpu_s);
   if (detect) state.counters["detected_per_image"] = found / (cameras * state.iterations());
   state.SetLabel(std::to_string(renderer.numCameras()) + " cameras " +
                  (side_px > 0 ? std::to_string(side_px) + "x" + std::to_string(side_px) + " regions"
