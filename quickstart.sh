@@ -2,9 +2,9 @@
 # ttlab quick start. Installs what is missing (Debian 12 packages), builds, then
 #   ./quickstart.sh run    runs the main job on the embedded default config (results in results/quickstart)
 #   ./quickstart.sh test   runs every test with ctest (under CI=true also an ASan+UBSan build of the
-#                          unit tests, with TTLAB_SANITIZE_FULL=1 also of a chosen set of experiment
-#                          tests and a TSan build of the harness's --jobs tests, and each libFuzzer
-#                          target for TTLAB_FUZZ_SECONDS, default 20, on its corpus)
+#                          unit tests and a chosen set of experiment tests, a TSan build of the
+#                          harness's --jobs tests, and each libFuzzer target for TTLAB_FUZZ_SECONDS,
+#                          default 20, on its corpus)
 set -euo pipefail
 cd "$(dirname "$0")"
 
@@ -66,18 +66,11 @@ fuzz() {
 # larger sizes, which under ASan would cost more than CI has.
 asan_experiment_tests='^(ConfigTest|ConfigTreeTest|ParamsTest|HarnessTest|ShardTest|AtomicFileTest|CsvTest|CliTest|ShardCli|RecordCli|RenderCliTest|ForecastCliTest|PrompCliTest|VisionTriangulateCliTest|Interrupt|GunLanding)\.'
 
-# AddressSanitizer + UndefinedBehaviorSanitizer over the unit tests; with TTLAB_SANITIZE_FULL=1
-# also over the experiment tests above (with the ttlab binary and its modules), then
-# ThreadSanitizer over the harness's thread pool (--jobs) in a build of its own. (The full stages
-# are opt-in until their cost on CI's 2 cores is measured against the CI time budget.)
+# AddressSanitizer + UndefinedBehaviorSanitizer over the unit tests and the experiment tests
+# above (with the ttlab binary and its modules), then ThreadSanitizer over the harness's thread
+# pool (--jobs) in a build of its own.
 sanitizers() {
   configure build-asan -DCMAKE_BUILD_TYPE=Debug -DTTLAB_SANITIZE=ON
-  if [ "${TTLAB_SANITIZE_FULL:-}" != "1" ]; then
-    cmake --build build-asan -j "$jobs" --target unit_tests
-    (cd build-asan && ASAN_OPTIONS=detect_leaks=0 ctest --output-on-failure -j "$jobs" \
-      --timeout 1500 -L '^(core|nn|vision|sim|policies)$')
-    return
-  fi
   cmake --build build-asan -j "$jobs" --target unit_tests experiments_tests
   (cd build-asan && ASAN_OPTIONS=detect_leaks=0 ctest --output-on-failure -j "$jobs" \
     --timeout 1500 -L '^(core|nn|vision|sim|policies)$')

@@ -6,10 +6,11 @@
 // with the striking ProMP trained from 8 teacher strokes (8 RBFs + 2 polynomial terms per joint,
 // KD = 70). Budget: one 180 Hz camera period, 5.5 ms, on one core. Forecasters
 // (experiments/lab/policy_forecasters.h, as configs/ball_models.yaml builds them): 0 = physics,
-// 1 = EKF, 2 = ball ProMP (80 recorded gun flights, 20 RBFs + 2 polynomial terms over 2 s), 3 = TVAE (T = 361, 128 hidden, K = 16, 30
-// decoder samples per forecast; trained here on 200 recorded flights for 20 epochs: the cost of a
-// forecast does not depend on how well the weights are trained, and a short training keeps the
-// set-up under a minute).
+// 1 = EKF, 2 = ball ProMP (80 recorded gun flights, 20 RBFs + 2 polynomial terms over 2 s),
+// 3 = TVAE (configs/ball_models.yaml's: T = 361, 2 x 512 hidden, K = 32, residual output on the
+// drag + bounce baseline, 30 decoder samples per forecast; trained here on 200 recorded flights
+// for 20 epochs: the cost of a forecast does not depend on how well the weights are trained, and
+// a short training keeps the set-up short).
 //
 // BM_VisionEpisode/<regions>: the rendered vision path of the policy loop (experiments/lab/
 // policy_vision.h) over whole gun-ball episodes (1.2 s, robot parked so every episode is the same
@@ -28,10 +29,10 @@
 #include <random>
 #include <vector>
 
-#include "core/forecast/nn/nn_training.h"
 #include "core/promp/promp_learning.h"
 #include "core/kinematics/wam_kinematics.h"
 #include "policies/promp_policy.h"
+#include "experiments/lab/nn_models.h"
 #include "experiments/lab/policy_forecasters.h"
 #include "policies/teacher_policy.h"
 #include "core/random.h"
@@ -85,8 +86,12 @@ experiments::PolicyForecasterSetup forecasterSetup(int kind) {
   setup.promp.basis.poly_degree = 1;
   setup.promp.span_s = 2.0;
   setup.tvae.horizon_steps = 361;
-  setup.tvae.hidden_units = 128;
-  setup.tvae.latent_dim = 16;
+  setup.tvae.hidden_units = 512;
+  setup.tvae.hidden_layers = 2;
+  setup.tvae.latent_dim = 32;
+  setup.tvae.output = nn::TvaeOutput::kResidual;
+  setup.tvae.baseline_bounce = true;
+  setup.tvae.baseline_drag = true;
   setup.training.max_epochs = 20;
   setup.training.threads = 1;
   return setup;
@@ -102,8 +107,9 @@ void BM_ReplanCycle(benchmark::State& state) {
   const experiments::PolicyVision vision(vision_config);
   const std::shared_ptr<const BallForecaster> forecaster =
       experiments::makePolicyForecaster(forecasterSetup(state.range(0)), episode, vision);
-  // Training may use more threads; a cycle is timed on one.
-  nn::setTorchThreads(1);
+  // Training may use more threads; a cycle is timed on one. Through the module that trained the
+  // forecaster: LibTorch's inter-op pool can be sized once, and only that module knows it was.
+  experiments::nnModels().setTorchThreads(1);
   policies::ProMPPolicyConfig config;
   config.durations_s = {0.6, 0.65, 0.7};
   config.t0_horizon_s = 0.6;

@@ -44,12 +44,12 @@ PolicyForecasterSetup readPolicyForecasterSetup(const Params& p) {
 }
 
 double defaultPlanningTimeS(const std::string& kind) {
-  // BM_ReplanCycle/0..3 CPU medians of 5: physics 3.84 ms, ekf 3.39 ms, ball ProMP 6.17 ms,
-  // TVAE 1.00 ms (shown to two decimals, so taken as just above 1 ms).
+  // BM_ReplanCycle/0..3 CPU medians of 5 (the TVAE of configs/ball_models.yaml): physics 3.81 ms,
+  // ekf 3.32 ms, ball ProMP 5.43 ms, TVAE 2.03 ms.
   if (kind == "physics") return 0.004;
   if (kind == "ekf") return 0.004;
-  if (kind == "promp") return 0.007;
-  if (kind == "tvae") return 0.002;
+  if (kind == "promp") return 0.006;
+  if (kind == "tvae") return 0.003;
   throw std::invalid_argument("defaultPlanningTimeS: unknown forecaster \"" + kind +
                               "\", expected physics, ekf, tvae or promp");
 }

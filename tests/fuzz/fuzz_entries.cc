@@ -16,6 +16,7 @@
 #include "experiments/harness/config_tree.h"
 #include "experiments/harness/csv.h"
 #include "experiments/harness/harness.h"
+#include "experiments/harness/shard.h"
 #include "experiments/lab/forecast_data.h"
 #include "experiments/lab/forecast_vision.h"
 #include "experiments/lab/input_files.h"
@@ -217,14 +218,17 @@ void runDetections(const std::string& bytes) {
   });
 }
 
+// A folder of this process's own under the temporary directory.
+std::string scratchFolder(const std::string& name) {
+  const std::filesystem::path d = std::filesystem::temp_directory_path() /
+                                  ("ttlab_fuzz_" + name + "_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(d);
+  return d.string();
+}
+
 // trajectories.csv of a recorded data set, from a folder of this process's own.
 void runRecordedTrajectories(const std::string& bytes) {
-  static const std::string dir = [] {
-    const std::filesystem::path d = std::filesystem::temp_directory_path() /
-                                    ("ttlab_fuzz_dataset_" + std::to_string(::getpid()));
-    std::filesystem::create_directories(d);
-    return d.string();
-  }();
+  static const std::string dir = scratchFolder("dataset");
   const std::string path = dir + "/trajectories.csv";
   std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
   runDataParser(path, "", [&] {
@@ -232,6 +236,50 @@ void runRecordedTrajectories(const std::string& bytes) {
     for (const auto& flight : experiments::readRecordedFlights(dir, 0.0, &net_hit)) {
       for (const Eigen::Vector3d& p : flight) expectFinite(p, "recorded position");
     }
+  });
+}
+
+// The files `ttlab slurm` merges from the shards of a recording: the input is split at lines
+// "----" into shard 0's plan.json, metadata.json, launches.csv and trajectories.csv, then shard
+// 1's. The plans are read or refused naming the folder; the merge (with the plans read, else a
+// recording's) writes the data set, whose trajectories then read back, or refuses it naming the
+// folder.
+void runShardMerge(const std::string& bytes) {
+  static const std::string dir = scratchFolder("merge");
+  std::vector<std::string> parts;
+  std::size_t begin = 0;
+  while (parts.size() < 8) {
+    const std::size_t cut = bytes.find("\n----\n", begin);
+    parts.push_back(bytes.substr(begin, cut == std::string::npos ? std::string::npos : cut - begin));
+    if (cut == std::string::npos) break;
+    begin = cut + 6;
+  }
+  parts.resize(8);
+  std::filesystem::remove_all(dir);
+  const char* files[] = {"plan.json", "metadata.json", "launches.csv", "trajectories.csv"};
+  for (int shard = 0; shard < 2; ++shard) {
+    const std::string folder = dir + "/shards/" + experiments::shardFolderName({shard, 2});
+    std::filesystem::create_directories(folder);
+    for (int f = 0; f < 4; ++f) {
+      std::ofstream(folder + "/" + files[f], std::ios::binary) << parts[4 * shard + f];
+    }
+  }
+  std::vector<experiments::ShardPlan> plans(1);
+  plans[0].kind = "record";
+  plans[0].shard = {0, 2};
+  runDataParser(dir, "cannot merge ", [&] {
+    const std::vector<experiments::ShardPlan> read = experiments::readShardPlans(dir);
+    if (read.size() != 2) finding("two shard folders read as " + std::to_string(read.size()));
+    plans = read;
+  });
+  runDataParser(dir, "cannot merge ", [&] {
+    experiments::mergeRecordedDataset(dir, plans);
+    runDataParser(dir + "/trajectories.csv", "", [&] {
+      std::vector<char> net_hit;
+      for (const auto& flight : experiments::readRecordedFlights(dir, 0.0, &net_hit)) {
+        for (const Eigen::Vector3d& p : flight) expectFinite(p, "merged position");
+      }
+    });
   });
 }
 
@@ -266,6 +314,7 @@ const std::vector<FuzzTarget>& fuzzTargets() {
       {"promp_model", runPrompModel},
       {"detections", runDetections},
       {"recorded_trajectories", runRecordedTrajectories},
+      {"shard_merge", runShardMerge},
       {"csv", runCsv},
   };
   return targets;

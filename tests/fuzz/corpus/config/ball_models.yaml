@@ -9,7 +9,7 @@
 # output on the drag + bounce baseline, 2 x 512, K = 32, its training options and data cleaning;
 # only its horizon is the policy's (361 frames = the 2 s recorded flight). Latencies and judging
 # as configs/table_2_3.yaml: 8 ms vision; the planning time is each forecaster's own
-# BM_ReplanCycle median rounded up (physics 4, ekf 4, ball ProMP 7, TVAE 2 ms;
+# BM_ReplanCycle median rounded up (physics 4, ekf 4, ball ProMP 6, TVAE 3 ms;
 # experiments/lab/policy_forecasters.h).
 #
 # Seeds: reporting seed 444 (`seed:`), which no choice looked at; the refusal diagnosis (the
