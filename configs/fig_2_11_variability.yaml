@@ -17,7 +17,7 @@
 experiment: table_tennis
 description: "map vs mle-blockdiag vs demonstration variability and count (thesis fig. 2.11)"
 seed: 2111
-trials: 50
+trials: 100
 sweep:
   learning: [map, mle-blockdiag]
   teacher.variability: [0, 1, 3]
