@@ -64,7 +64,7 @@ fuzz() {
 # harness, the CLI through the binary (every command's small case, interrupts, kill and resume)
 # and a small run of the simulated and rendered experiments. The others repeat these paths at
 # larger sizes, which under ASan would cost more than CI has.
-asan_experiment_tests='^(ConfigTest|ConfigTreeTest|ParamsTest|HarnessTest|ShardTest|AtomicFileTest|CsvTest|CliTest|ShardCli|RecordCli|RenderCliTest|ForecastCliTest|PrompCliTest|VisionTriangulateCliTest|Interrupt|GunLanding)\.'
+asan_experiment_tests='^(ConfigTest|ConfigTreeTest|ParamsTest|HarnessTest|JsonIntegerTest|ShardTest|AtomicFileTest|CsvTest|CliTest|ShardCli|RecordCli|RenderCliTest|ForecastCliTest|PrompCliTest|VisionTriangulateCliTest|Interrupt|GunLanding)\.'
 
 # AddressSanitizer + UndefinedBehaviorSanitizer over the unit tests and the experiment tests
 # above (with the ttlab binary and its modules), then ThreadSanitizer over the harness's thread

@@ -27,6 +27,7 @@
 #include "experiments/harness/atomic_file.h"
 #include "experiments/harness/config_tree.h"
 #include "experiments/harness/harness.h"
+#include "experiments/harness/json_integer.h"
 #include "experiments/harness/shard.h"
 
 namespace ttlab::experiments {
@@ -151,10 +152,11 @@ std::vector<int> shardsToSubmit(const SlurmArgs& a) {
   const std::string jobs_path = a.out + "/slurm/jobs.json";
   if (a.resubmit_failed && fs::exists(jobs_path)) {
     const nlohmann::json jobs = nlohmann::json::parse(readFile(jobs_path));
-    if (jobs.at("of").get<int>() != a.shards) {
+    const std::int64_t of = jsonInteger(jobs.at("of"), 1, INT64_MAX, jobs_path + ": of");
+    if (of != a.shards) {
       throw ConfigError(Location{"--shards", 0, 0}, "",
-                        "the run in " + a.out + " has " + std::to_string(jobs.at("of").get<int>()) +
-                            " shards, not " + std::to_string(a.shards));
+                        "the run in " + a.out + " has " + std::to_string(of) + " shards, not " +
+                            std::to_string(a.shards));
     }
     queued = queuedTasks(jobs.at("array_job").get<std::string>());
   }

@@ -12,6 +12,7 @@
 #include <string_view>
 
 #include "experiments/harness/atomic_file.h"
+#include "experiments/harness/json_integer.h"
 #include "experiments/harness/result_files.h"
 
 namespace ttlab::experiments {
@@ -132,8 +133,9 @@ Provenance readProvenance(const std::string& path) {
     p.config = j.at("config").get<std::string>();
     p.config_hash = j.at("config_hash").get<std::string>();
     p.experiment = j.at("experiment").get<std::string>();
-    p.seed = j.at("seed").get<std::uint64_t>();
-    p.trials_per_cell = j.at("trials_per_cell").get<std::int64_t>();
+    p.seed = jsonUnsigned(j.at("seed"), path + ": seed");
+    p.trials_per_cell =
+        jsonInteger(j.at("trials_per_cell"), 0, INT64_MAX, path + ": trials_per_cell");
     p.git_commit = j.at("git_commit").get<std::string>();
     p.host = j.at("host").get<std::string>();
     p.cpu_model = j.at("cpu_model").get<std::string>();
@@ -161,8 +163,9 @@ RunSummary runRecordingProvenance(const RunOptions& options) {
   // The harness has resolved experiment, seed and trials; summary.json holds them.
   const nlohmann::json run = nlohmann::json::parse(readFile(summary.out_dir + "/summary.json"));
   p.experiment = run.at("experiment").get<std::string>();
-  p.seed = run.at("seed").get<std::uint64_t>();
-  p.trials_per_cell = run.at("trials_per_cell").get<std::int64_t>();
+  p.seed = jsonUnsigned(run.at("seed"), "summary.json: seed");
+  p.trials_per_cell =
+      jsonInteger(run.at("trials_per_cell"), 0, INT64_MAX, "summary.json: trials_per_cell");
   p.git_commit = sourceCommit();
   p.host = hostName();
   p.cpu_model = cpuModel();

@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "experiments/harness/atomic_file.h"
+#include "experiments/harness/json_integer.h"
 
 namespace ttlab::experiments {
 
@@ -21,6 +22,9 @@ namespace {
 
 constexpr int kPlanFormatVersion = 1;
 constexpr int kMaxShards = 100000;
+// Trajectories or frames of one shard's recording: far above any real one, and small enough that
+// the sum over kMaxShards shards stays an int64.
+constexpr std::int64_t kMaxRecordedCount = 1'000'000'000'000;
 
 // floor(index * items / count); the product is formed in 128 bits so that no split overflows.
 std::int64_t sliceStart(std::int64_t items, int index, int count) {
@@ -97,7 +101,8 @@ nlohmann::json planToJson(const ShardPlan& plan) {
 
 ShardPlan planFromJson(const nlohmann::json& j, const std::string& source) {
   try {
-    if (j.at("format_version").get<int>() != kPlanFormatVersion) {
+    if (jsonInteger(j.at("format_version"), kPlanFormatVersion, kPlanFormatVersion,
+                    "format_version") != kPlanFormatVersion) {
       throw std::runtime_error("format_version is not " + std::to_string(kPlanFormatVersion));
     }
     ShardPlan plan;
@@ -105,9 +110,10 @@ ShardPlan planFromJson(const nlohmann::json& j, const std::string& source) {
     plan.config_path = j.at("config_path").get<std::string>();
     plan.config_text = j.at("config_text").get<std::string>();
     plan.overrides = j.at("overrides").get<std::vector<std::string>>();
-    if (!j.at("seed").is_null()) plan.seed = j.at("seed").get<std::uint64_t>();
-    plan.shard.index = j.at("shard").get<int>();
-    plan.shard.count = j.at("shards").get<int>();
+    if (!j.at("seed").is_null()) plan.seed = jsonUnsigned(j.at("seed"), "seed");
+    plan.shard.count = static_cast<int>(jsonInteger(j.at("shards"), 1, kMaxShards, "shards"));
+    plan.shard.index =
+        static_cast<int>(jsonInteger(j.at("shard"), 0, plan.shard.count - 1, "shard"));
     return plan;
   } catch (const std::exception& e) {
     throw std::runtime_error(source + ": not a shard plan (" + e.what() + ")");
@@ -244,8 +250,9 @@ nlohmann::json mergedMetadata(const std::string& dir, int shards, std::string* p
     nlohmann::json meta;
     try {
       meta = nlohmann::json::parse(readFile(path));
-      meta.at("trajectories").get<std::int64_t>();
-      meta.at("frames").get<std::int64_t>();
+      for (const char* count : {"trajectories", "frames"}) {
+        meta[count] = jsonInteger(meta.at(count), 0, kMaxRecordedCount, count);
+      }
     } catch (const std::exception&) {
       *problems += "\n  shard " + shardLabel({s, shards}) + ": " + path + " is missing or damaged";
       continue;
