@@ -118,7 +118,7 @@ class ExperimentRegistry {
 // Registers a runner: TTLAB_REGISTER_EXPERIMENT("table_3_1", "Consensus ...", makeTable31);
 #define TTLAB_REGISTER_EXPERIMENT(name, description, factory)                              \
   static const bool TTLAB_CONCAT(ttlab_registered_experiment_, __LINE__) =                 \
-      ::ttlab::experiments::ExperimentRegistry::instance().add({name, description, factory, ""})
+      ::ttlab::experiments::ExperimentRegistry::instance().add({name, description, factory, "", ""})
 
 // Keeps an old experiment name as an error naming the new one:
 // TTLAB_RENAMED_EXPERIMENT("fig_4_3", "forecast_error_vs_horizon");

@@ -250,7 +250,8 @@ void runShardMerge(const std::string& bytes) {
   std::size_t begin = 0;
   while (parts.size() < 8) {
     const std::size_t cut = bytes.find("\n----\n", begin);
-    parts.push_back(bytes.substr(begin, cut == std::string::npos ? std::string::npos : cut - begin));
+    const std::size_t length = cut == std::string::npos ? std::string::npos : cut - begin;
+    parts.push_back(bytes.substr(begin, length));
     if (cut == std::string::npos) break;
     begin = cut + 6;
   }
