@@ -134,8 +134,14 @@ function(ttlab_library name)
   target_include_directories(${name} PUBLIC ${CMAKE_SOURCE_DIR})
 endfunction()
 
-ttlab_library(ttlab_core GLOBS core/*.cc EXCLUDE "/core/forecast/nn/")
-target_link_libraries(ttlab_core PUBLIC Eigen3::Eigen)
+# core's utilities (its top-level files: random streams, order statistics, Gaussians) are all the
+# harness needs of core, so the harness, and its ThreadSanitizer build, compile none of core's
+# algorithms.
+ttlab_library(ttlab_core_utilities GLOBS core/order_statistics.cc core/gaussian.cc)
+target_link_libraries(ttlab_core_utilities PUBLIC Eigen3::Eigen)
+ttlab_library(ttlab_core GLOBS core/*.cc
+              EXCLUDE "/core/forecast/nn/" "/core/order_statistics\\.cc$" "/core/gaussian\\.cc$")
+target_link_libraries(ttlab_core PUBLIC ttlab_core_utilities Eigen3::Eigen)
 
 # Neural forecasters: core's math with LibTorch, kept apart so core itself links Eigen only. Their
 # model-file format and the TVAE's output names (no LibTorch) are a library of their own, so that
@@ -168,7 +174,8 @@ target_link_libraries(ttlab_policies PUBLIC ttlab_core)
 # experiments/ in four rooms. The harness (configs, sweeps, results, reports) knows nothing of the
 # lab: yaml-cpp, JSON and core's utilities only.
 ttlab_library(ttlab_harness GLOBS experiments/harness/*.cc)
-target_link_libraries(ttlab_harness PUBLIC ttlab_core yaml-cpp nlohmann_json::nlohmann_json Threads::Threads)
+target_link_libraries(ttlab_harness PUBLIC ttlab_core_utilities yaml-cpp nlohmann_json::nlohmann_json
+                      Threads::Threads)
 target_compile_definitions(ttlab_harness PRIVATE TTLAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # The wiring: sim's world and vision behind the policies' interfaces, flight data sets, forecasters.
@@ -193,7 +200,7 @@ target_link_libraries(ttlab_media_module PRIVATE ttlab_sim opencv_core opencv_im
                       ${CMAKE_DL_LIBS})
 target_include_directories(ttlab_media_module SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 set(ttlab_modules ttlab_media_module)
-ttlab_position_independent(ttlab_core ttlab_sim)
+ttlab_position_independent(ttlab_core_utilities ttlab_core ttlab_sim)
 if(NOT TTLAB_FUZZ)
   # (A fuzz build takes ttlab_nn from a gcc build, TTLAB_FUZZ_NN_LIBRARY, and has no such module.)
   ttlab_module(ttlab_nn_module experiments/lab/modules/nn_module.cc)

@@ -1,6 +1,6 @@
 #include "experiments/lab/input_files.h"
 
-#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <cctype>
 #include <cmath>
 #include <limits>
@@ -142,14 +142,16 @@ Eigen::MatrixXd matrixFrom(const json& j, int rows, int cols, const std::string&
 
 // A covariance must be symmetric positive semi-definite: a negative eigenvalue would give
 // negative variances in every prediction. Tolerance: 1e-9 of the largest entry (round-off of
-// the learning's sums).
+// the learning's sums). Eigenvalues rather than LDLT pivots: a learned Sigma_w of few
+// demonstrations is singular, and the pivots after its rank are round-off whose size depends on
+// the compiler's arithmetic, while a symmetric eigensolver is backward stable.
 void checkCovariance(const Eigen::MatrixXd& m, const std::string& name, const std::string& source) {
   const double scale = std::max(1e-300, m.cwiseAbs().maxCoeff());
   if ((m - m.transpose()).cwiseAbs().maxCoeff() > 1e-9 * scale) {
     throw std::runtime_error(source + ": '" + name + "' is not symmetric");
   }
-  const Eigen::LDLT<Eigen::MatrixXd> ldlt(m);
-  if (ldlt.info() != Eigen::Success || (ldlt.vectorD().array() < -1e-9 * scale).any()) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(m, Eigen::EigenvaluesOnly);
+  if (eig.info() != Eigen::Success || eig.eigenvalues().minCoeff() < -1e-9 * scale) {
     throw std::runtime_error(source + ": '" + name + "' is not positive semi-definite");
   }
 }
