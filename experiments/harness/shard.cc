@@ -101,10 +101,7 @@ nlohmann::json planToJson(const ShardPlan& plan) {
 
 ShardPlan planFromJson(const nlohmann::json& j, const std::string& source) {
   try {
-    if (jsonInteger(j.at("format_version"), kPlanFormatVersion, kPlanFormatVersion,
-                    "format_version") != kPlanFormatVersion) {
-      throw std::runtime_error("format_version is not " + std::to_string(kPlanFormatVersion));
-    }
+    jsonInteger(j.at("format_version"), kPlanFormatVersion, kPlanFormatVersion, "format_version");
     ShardPlan plan;
     plan.kind = j.at("kind").get<std::string>();
     plan.config_path = j.at("config_path").get<std::string>();
