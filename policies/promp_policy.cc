@@ -114,6 +114,9 @@ void ProMPPolicy::reset(RobotInterface& robot) {
   plan_count_ = 0;
   executed_ = false;
   refused_ = false;
+  refused_keep_out_ = false;
+  keep_out_refusals_ = 0;
+  keep_out_refused_plan_s_ = std::numeric_limits<double>::quiet_NaN();
   const RobotState s = robot.state();
   JointSample from;
   from.q_rad = s.q_rad;
@@ -314,6 +317,7 @@ void ProMPPolicy::update(RobotInterface& robot, BallObserver& observer) {
   // next observations may still give a plan above it.
   if (!hittingIsSafe(plan_.log_likelihood, config_.log_likelihood_threshold)) {
     refused_ = true;
+    refused_keep_out_ = false;
     if (!config_.replanning) phase_ = PolicyPhase::kDone;
     return;
   }
@@ -322,14 +326,48 @@ void ProMPPolicy::update(RobotInterface& robot, BallObserver& observer) {
 }
 
 void ProMPPolicy::execute(RobotInterface& robot) {
+  // The plan in force is the one the check refused: the arm has not moved, so neither has the
+  // stroke it would give. Re-planning may bring another.
+  if (plan_.planned_at_s == keep_out_refused_plan_s_) return;
+  buildStroke(robot.state());
+  if (!strokeKeepsOut()) {
+    refused_keep_out_ = true;
+    ++keep_out_refusals_;
+    keep_out_refused_plan_s_ = plan_.planned_at_s;
+    if (!config_.replanning) phase_ = PolicyPhase::kDone;
+    return;
+  }
+  refused_keep_out_ = false;
+  robot.sendTrajectory(stroke_);
+  executed_ = true;
+  executed_plan_ = plan_;
+  phase_ = PolicyPhase::kExecuting;
+}
+
+bool ProMPPolicy::strokeKeepsOut() const {
+  if (config_.keep_out_W.empty()) return true;
+  for (const JointSample& sample : stroke_.samples()) {
+    const Eigen::Isometry3d X_WT = model_->kinematics().taskPose(sample.q_rad);
+    for (const OrientedBox& box_T : config_.racket_boxes_T) {
+      const OrientedBox box_W{X_WT * box_T.X_FB, box_T.half_extents_m};
+      const OrientedBox grown = inflated(box_W, config_.keep_out_margin_m);
+      for (const Eigen::AlignedBox3d& keep_out : config_.keep_out_W) {
+        if (boxesOverlap(grown, keep_out)) return false;
+      }
+    }
+  }
+  return true;
+}
+
+void ProMPPolicy::buildStroke(const RobotState& s) {
   // Line 10: start from the measured joint state at the current phase.
-  const RobotState s = robot.state();
   const double T = plan_.duration_s;
   const double z_now = std::clamp((s.t_s - plan_.t0_s) / T, 0.0, 1.0);
   conditioned_.conditionJoint(z_now, Derivative::kPosition, T, s.q_rad, task_ws_.joint,
                               executing_);
   // Line 11: the mean trajectory from now to the end of the movement, then back to the start.
-  JointTrajectory trajectory(s.t_s, config_.control_dt_s);
+  JointTrajectory& trajectory = stroke_;
+  trajectory = JointTrajectory(s.t_s, config_.control_dt_s);
   const ProMP& p = executing_;
   const int K = p.basisSize();
   Eigen::VectorXd phi(K), dphi(K), ddphi(K);
@@ -354,10 +392,6 @@ void ProMPPolicy::execute(RobotInterface& robot) {
   const QuinticSegment back(sample, home, config_.return_s);
   const int m = static_cast<int>(std::ceil(config_.return_s / config_.control_dt_s));
   for (int k = 1; k <= m; ++k) trajectory.append(back.at(k * config_.control_dt_s));
-  robot.sendTrajectory(trajectory);
-  executed_ = true;
-  executed_plan_ = plan_;
-  phase_ = PolicyPhase::kExecuting;
 }
 
 }  // namespace ttlab::policies

@@ -28,14 +28,20 @@
 // takes effect, since a movement cannot start before it is planned. planning_time_s is a fixed
 // number (not the measured wall clock), so runs stay deterministic.
 //
-// Safety exactly as the thesis: if log H of the plan that would be executed (computed before
+// Safety as the thesis: if log H of the plan that would be executed (computed before
 // conditioning) is below `log_likelihood_threshold`, the robot does not move for this ball.
-// Nothing else guards the movement.
+// One addition, the keep-out check: the trajectory about to be sent (line 11, the return
+// included) is swept, sample by sample, with the racket's collision boxes placed by the task
+// frame's pose; if one comes within keep_out_margin_m of a keep-out box (the table top, the net),
+// the robot does not move either. The likelihood cannot see the table: with a 5.7 m/s gun the
+// ball is hit low just beyond the end line, and 13 of 200 accepted strokes on the development
+// seed swung the blade's lower edge into the table's end face before the hit.
 //
 // Frames and units: SI; ball and racket positions in the world frame W of the kinematics; times
 // on the robot's clock. The kinematics' task point is the racket centre.
 #pragma once
 
+#include <limits>
 #include <memory>
 #include <optional>
 #include <random>
@@ -43,6 +49,7 @@
 #include <vector>
 
 #include "core/forecast/ball_forecaster.h"
+#include "core/kinematics/box_overlap.h"
 #include "core/kinematics/forward_kinematics.h"
 #include "core/promp/promp_hitting_likelihood.h"
 #include "core/promp/promp.h"
@@ -82,6 +89,16 @@ struct ProMPPolicyConfig {
   double move_max_accel_radps2 = 30.0;
   double return_s = 0.6;        // duration of the move back to it after a stroke
   double control_dt_s = 0.002;  // sampling of the trajectories sent to the robot (500 Hz)
+  // The keep-out check (top of this file), at every control sample. keep_out_W: boxes in W the
+  // racket must stay out of (empty: no check). racket_boxes_T: the racket's collision geometry
+  // in the kinematics' task frame T (each box's X_FB is X_TB). The margin covers the racket's
+  // travel between two samples (<= 1 cm at 5 m/s). Chosen on the development seed 7777 at a
+  // 5.7 m/s gun, 200 strokes per margin (configs/fig_2_11.yaml): hit / success / dangerous
+  // 0.995 / 0.58 / 0 at 0 m, 0.98 / 0.67 / 0 at 0.015 m, 0.96 / 0.57 / 0 at 0.03 m, 0.885 /
+  // 0.56 / 0 at 0.05 m; without the check 0.995 / 0.56 / 0.065.
+  std::vector<Eigen::AlignedBox3d> keep_out_W;
+  std::vector<OrientedBox> racket_boxes_T;
+  double keep_out_margin_m = 0.015;
 };
 
 // One planning cycle's result (lines 5-8).
@@ -138,15 +155,24 @@ class ProMPPolicy final : public Policy {
   PolicyPhase phase() const { return phase_; }
   const HitPlan& plan() const { return plan_; }
   int planCount() const { return plan_count_; }
-  // The executed stroke, if any (lines 10-11), and whether the safety threshold refused it.
+  // The executed stroke, if any (lines 10-11); whether the safety threshold refused the plan in
+  // force when its t0 came, and whether the keep-out check did (at most one of the two).
   bool executed() const { return executed_; }
   bool refused() const { return refused_; }
+  bool refusedKeepOut() const { return refused_keep_out_; }
+  // Strokes the keep-out check refused in this episode (a later plan may still have moved).
+  int keepOutRefusals() const { return keep_out_refusals_; }
   const HitPlan& executedPlan() const { return executed_plan_; }
   const ProMP& conditionedProMP() const { return conditioned_; }
   const ProMPPolicyConfig& config() const { return config_; }
 
  private:
   void execute(RobotInterface& robot);
+  // Lines 10-11 into stroke_: the conditioned mean from the arm's state s to the movement's end,
+  // then the return to the initial state.
+  void buildStroke(const RobotState& s);
+  // False if a racket box of some sample of stroke_ comes within the margin of a keep-out box.
+  bool strokeKeepsOut() const;
   int validObservations() const;
   // Lines 6-8 with t0 searched from t0_min_s >= now_s, into `out` and `conditioned`.
   void plan(double now_s, double t0_min_s, std::span<const BallObservation> observations,
@@ -178,6 +204,11 @@ class ProMPPolicy final : public Policy {
   int plan_count_ = 0;
   bool executed_ = false;
   bool refused_ = false;
+  bool refused_keep_out_ = false;
+  int keep_out_refusals_ = 0;
+  // planned_at_s of the plan the check refused (each plan is checked once); NaN: none.
+  double keep_out_refused_plan_s_ = std::numeric_limits<double>::quiet_NaN();
+  JointTrajectory stroke_;
   ProMP conditioned_;
   ProMP pending_conditioned_;  // the cycle in progress's conditioned ProMP
   ProMP executing_;

@@ -238,6 +238,42 @@ Eigen::Isometry3d World::basePose(int a) const {
   return poseFrom(data_->xpos + 3 * b, data_->xmat + 9 * b);
 }
 
+std::vector<OrientedBox> World::racketCollisionBoxes(int a) const {
+  const ArmIds& ids = arm(a);
+  const Eigen::Isometry3d X_RW = racketPose(a).inverse();
+  std::vector<OrientedBox> boxes;
+  for (int g : ids.collision_geoms) {
+    if (model_->geom_bodyid[g] != ids.racket_body) continue;
+    const mjtNum* size = model_->geom_size + 3 * g;
+    OrientedBox box;
+    box.X_FB = X_RW * poseFrom(data_->geom_xpos + 3 * g, data_->geom_xmat + 9 * g);
+    switch (model_->geom_type[g]) {
+      case mjGEOM_BOX: box.half_extents_m = Eigen::Vector3d(size[0], size[1], size[2]); break;
+      case mjGEOM_CAPSULE: box.half_extents_m = Eigen::Vector3d(size[0], size[0], size[1] + size[0]); break;
+      case mjGEOM_SPHERE: box.half_extents_m = Eigen::Vector3d::Constant(size[0]); break;
+      default:
+        throw std::runtime_error(checkMessage("World::racketCollisionBoxes: racket geom ", g,
+                                              " has type ", model_->geom_type[g],
+                                              ", expected a box, capsule or sphere"));
+    }
+    boxes.push_back(box);
+  }
+  return boxes;
+}
+
+std::vector<Eigen::AlignedBox3d> World::tableAndNetBoxes() const {
+  std::vector<Eigen::AlignedBox3d> boxes;
+  for (int g : {table_geom_, net_geom_}) {
+    const Eigen::Isometry3d X_WG = poseFrom(data_->geom_xpos + 3 * g, data_->geom_xmat + 9 * g);
+    TTLAB_CHECK(model_->geom_type[g] == mjGEOM_BOX && X_WG.linear().isIdentity(1e-9),
+                "World::tableAndNetBoxes", "geom ", g, " is not an axis-aligned box");
+    const Eigen::Vector3d half(model_->geom_size[3 * g], model_->geom_size[3 * g + 1],
+                               model_->geom_size[3 * g + 2]);
+    boxes.emplace_back(X_WG.translation() - half, X_WG.translation() + half);
+  }
+  return boxes;
+}
+
 Eigen::Isometry3d World::flangeToRacket(int a) const {
   // Both sites are fixed to link 7 (the racket body is welded to it), so the relative pose is
   // the same in any configuration; computed from the current kinematics.

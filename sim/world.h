@@ -30,6 +30,7 @@
 #include <vector>
 
 #include "core/ball/ball_physics.h"
+#include "core/kinematics/box_overlap.h"
 
 namespace ttlab::sim {
 
@@ -133,6 +134,11 @@ class World {
   // X_7R: the racket blade frame in the flange frame (DH frame 7), constant; with basePose() it
   // configures core's WamKinematics (X_WB, X_7T) to reproduce racketPose().
   Eigen::Isometry3d flangeToRacket(int arm) const;
+  // The racket's collision geoms (blade box, handle capsule's bounding box) in the racket blade
+  // frame R, constant; and the table top and the net as boxes in W. What a policy's keep-out
+  // check (policies/promp_policy.h) needs to know of the scene.
+  std::vector<OrientedBox> racketCollisionBoxes(int arm) const;
+  std::vector<Eigen::AlignedBox3d> tableAndNetBoxes() const;
   void setGunPose(const Eigen::Vector3d& p_WMuzzle, const Eigen::Quaterniond& q_WGun);
   // mj_forward: recompute every derived quantity from the current state.
   void forward();

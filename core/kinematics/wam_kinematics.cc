@@ -59,6 +59,11 @@ Eigen::Matrix<double, 3, 7> WamKinematics::positionJacobian(const Vector7d& q) c
   return jac;
 }
 
+Eigen::Isometry3d WamKinematics::taskPose(const Eigen::Ref<const Eigen::VectorXd>& q) const {
+  TTLAB_CHECK(q.size() == 7, "WamKinematics::taskPose", "q has ", q.size(), " entries, expected 7");
+  return forward(Vector7d(q));
+}
+
 void WamKinematics::positionJacobian(const Eigen::Ref<const Eigen::VectorXd>& q,
                                      Eigen::Vector3d& p_W,
                                      Eigen::Ref<Eigen::Matrix3Xd> J_W) const {

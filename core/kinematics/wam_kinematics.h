@@ -57,6 +57,8 @@ class WamKinematics final : public ForwardKinematics {
   // ForwardKinematics: q must have 7 entries, J_W 3 x 7. Allocates nothing.
   void positionJacobian(const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::Vector3d& p_W,
                         Eigen::Ref<Eigen::Matrix3Xd> J_W) const override;
+  // forward(q); q must have 7 entries.
+  Eigen::Isometry3d taskPose(const Eigen::Ref<const Eigen::VectorXd>& q) const override;
 
  private:
   WamKinematicsConfig config_;

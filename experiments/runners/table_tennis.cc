@@ -27,7 +27,11 @@
 // plane at the hit: the controller's tracking error plus the plan's), hit_phase (the executed
 // plan's most likely hitting phase z; NaN for the teacher), obs_rate and obs_error_cm (frames
 // released with a position, and their mean error against the truth), why the policy did not move
-// (refused_threshold, refused_no_plan, refused_waiting, refused_loglik, plans: appendRefusal).
+// (refused_threshold, refused_keep_out, refused_no_plan, refused_waiting, refused_loglik, plans:
+// appendRefusal).
+// Keep-out (`keep_out`, default on; policies/promp_policy.h): the policy gets the world's table
+// top and net boxes and the racket's collision boxes, and does not execute a stroke that would
+// bring the racket within `keep_out_margin_m` of them.
 // The whole executed motion is judged (sim/episode.h): a trial lasts until the ball's outcome is
 // decided, the robot's last command has ended and the arm has settled, or `max_duration_s`;
 // timed_out counts trials that hit that limit with the arm still commanded or moving,
@@ -191,19 +195,23 @@ TrialRecord trialRecord(const sim::Episode& episode, bool refused, const StrokeP
 
 // Why a stroke was not executed, from the policy's state at the end of the trial:
 // refused_threshold (t0 came with the plan in force below the likelihood threshold),
+// refused_keep_out (it came with a plan whose stroke the keep-out check refused),
 // refused_no_plan (the plan in force, if any, had no finite likelihood: the forecast failed or
 // gave no reachable hit), refused_waiting (a valid plan whose t0 never came), refused_loglik (log
 // H of the last plan in force of a trial that did not move; NaN otherwise), plans (planning
-// cycles started).
+// cycles started), keep_out_refusals (strokes the check refused, a later plan may have moved).
 void appendRefusal(const policies::ProMPPolicy& policy, TrialRecord* record) {
   const bool moved = policy.executed();
   const bool threshold = !moved && policy.refused();
+  const bool keep_out = !moved && policy.refusedKeepOut();
   const bool valid = policy.plan().valid;
   record->push_back(double(threshold));
-  record->push_back(double(!moved && !threshold && !valid));
-  record->push_back(double(!moved && !threshold && valid));
+  record->push_back(double(keep_out));
+  record->push_back(double(!moved && !threshold && !keep_out && !valid));
+  record->push_back(double(!moved && !threshold && !keep_out && valid));
   record->push_back(!moved && valid ? policy.plan().log_likelihood : std::nan(""));
   record->push_back(double(policy.planCount()));
+  record->push_back(double(policy.keepOutRefusals()));
 }
 
 struct TeacherRun {
@@ -365,6 +373,8 @@ class TableTennis final : public Experiment {
     c.planning_time_s =
         p.number("planning_time_s", defaultPlanningTimeS(setup_.forecaster.kind), 0.0, 0.5);
     c.init_move_s = p.number("init_move_s", 0.05, 0.002);
+    keep_out_ = p.boolean("keep_out", true);
+    c.keep_out_margin_m = p.number("keep_out_margin_m", c.keep_out_margin_m, 0.0, 0.5);
     setup_.durations_from_demos = !p.has("durations_s");
     if (!setup_.durations_from_demos) c.durations_s = p.numbers("durations_s", std::nullopt, 0.05);
     setup_.vision = readPolicyVision(p.section("vision"));
@@ -432,10 +442,12 @@ class TableTennis final : public Experiment {
             {"obs_rate", MetricSpec::Kind::kMean},
             {"obs_error_cm", MetricSpec::Kind::kMean},
             {"refused_threshold", MetricSpec::Kind::kRate},
+            {"refused_keep_out", MetricSpec::Kind::kRate},
             {"refused_no_plan", MetricSpec::Kind::kRate},
             {"refused_waiting", MetricSpec::Kind::kRate},
             {"refused_loglik", MetricSpec::Kind::kMean},
-            {"plans", MetricSpec::Kind::kMean}};
+            {"plans", MetricSpec::Kind::kMean},
+            {"keep_out_refusals", MetricSpec::Kind::kMean}};
   }
 
   void setOutputDirectory(const std::string& dir) override { out_dir_ = dir; }
@@ -461,6 +473,10 @@ class TableTennis final : public Experiment {
     world.resetHome();
     world.forward();
     const policies::TeacherArm arm = worldArm(world);
+    if (keep_out_) {
+      setup_.promp.keep_out_W = world.tableAndNetBoxes();
+      setup_.promp.racket_boxes_T = world.racketCollisionBoxes(kRobot);  // T = the racket frame
+    }
     model_ = std::make_shared<const policies::StrikingModel>(
         promp, std::make_shared<const WamKinematics>(arm.kinematics),
         setup_.promp.phase_samples);
@@ -524,7 +540,7 @@ class TableTennis final : public Experiment {
     if (setup_.policy == "teacher") {
       const TeacherRun run = runTeacher(setup_, rng, false);
       TrialRecord record = run.record;
-      record.insert(record.end(), 8, std::nan(""));
+      record.insert(record.end(), 10, std::nan(""));
       return record;
     }
     sim::EpisodeConfig episode_config = setup_.episode;
@@ -558,6 +574,7 @@ class TableTennis final : public Experiment {
 
  private:
   Setup setup_;
+  bool keep_out_ = true;
   int bootstrap_resamples_ = 0;
   int bootstrap_trials_ = 50;
   std::uint64_t bootstrap_seed_ = 0;

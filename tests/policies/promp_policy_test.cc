@@ -46,6 +46,8 @@ struct EpisodeResult {
   double min_plan_lag_s = std::numeric_limits<double>::infinity();
   bool executed = false;
   bool refused = false;
+  bool refused_keep_out = false;
+  int keep_out_refusals = 0;
   double racket_ball_distance_at_hit_m = std::numeric_limits<double>::infinity();
   RobotState state_at_execution;
   JointTrajectory executed_trajectory;
@@ -94,6 +96,8 @@ EpisodeResult runEpisode(const ProMPPolicyConfig& config, std::uint64_t seed,
     robot.advance(0.002);
   }
   result.refused = policy.refused();
+  result.refused_keep_out = policy.refusedKeepOut();
+  result.keep_out_refusals = policy.keepOutRefusals();
   result.cycles = policy.planCount();
   if (result.executed) {
     const TeacherArm arm = defaultTeacherArm();
@@ -207,6 +211,38 @@ TEST(ProMPPolicy, RefusesBelowTheLikelihoodThreshold) {
   EXPECT_TRUE(runEpisode(config, 3).executed);
   config.log_likelihood_threshold = open.executed_plan.log_likelihood + 1e-9;
   EXPECT_FALSE(runEpisode(config, 3).executed);
+}
+
+// The keep-out check (policies/promp_policy.h): a 4 cm box on the racket centre's executed path,
+// once at the hit and once halfway along the return, refuses every stroke that would sweep it;
+// the same box 1 m away changes nothing.
+TEST(ProMPPolicy, KeepOutRefusesAStrokeThatSweepsABox) {
+  ProMPPolicyConfig config = baseConfig();
+  config.replanning = false;  // one plan, one stroke: the refused stroke is the one checked
+  const EpisodeResult free_run = runEpisode(config, 3, "physics");
+  ASSERT_TRUE(free_run.executed);
+  const TeacherArm arm = defaultTeacherArm();
+  const WamKinematics kin(arm.kinematics);
+  const HitPlan& plan = free_run.executed_plan;
+  const double t_return_mid = plan.t0_s + plan.duration_s + 0.5 * config.return_s;
+  OrientedBox blade;
+  blade.half_extents_m = Eigen::Vector3d(0.0674, 0.0674, 0.005);
+  config.racket_boxes_T = {blade};
+  for (const double t_s : {plan.t_hit_s, t_return_mid}) {
+    const Eigen::Vector3d p_W = kin.position(free_run.executed_trajectory.at(t_s).q_rad);
+    const Eigen::Vector3d half = Eigen::Vector3d::Constant(0.02);
+    config.keep_out_W = {Eigen::AlignedBox3d(p_W - half, p_W + half)};
+    const EpisodeResult r = runEpisode(config, 3, "physics");
+    EXPECT_FALSE(r.executed) << "box at t = " << t_s;
+    EXPECT_TRUE(r.refused_keep_out);
+    EXPECT_FALSE(r.refused);
+    EXPECT_EQ(r.keep_out_refusals, 1);
+    config.keep_out_W = {Eigen::AlignedBox3d(p_W - half + Eigen::Vector3d(0, 0, 1), p_W + half + Eigen::Vector3d(0, 0, 1))};
+    const EpisodeResult away = runEpisode(config, 3, "physics");
+    ASSERT_TRUE(away.executed);
+    EXPECT_EQ(away.executed_plan.t0_s, plan.t0_s);
+    EXPECT_EQ(away.keep_out_refusals, 0);
+  }
 }
 
 TEST(ProMPPolicy, TheMoveToTheInitialStateKeepsToItsLimitsFromAMovingArm) {

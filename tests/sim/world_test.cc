@@ -144,6 +144,30 @@ TEST_F(WorldTest, MujocoKinematicsMatchesTheDhTable) {
   }
 }
 
+// What a keep-out check knows of the scene: the racket's blade (6.74 cm half side, 5 mm half
+// thickness along the face normal z) and handle in the blade frame, and the table top and net
+// boxes, whose tops are the playing surface and the net's 15.25 cm.
+TEST_F(WorldTest, RacketAndTableBoxesMatchTheModel) {
+  World world;
+  const std::vector<OrientedBox> racket = world.racketCollisionBoxes(0);
+  ASSERT_EQ(racket.size(), 2u);
+  bool blade = false;
+  for (const OrientedBox& b : racket) {
+    if (b.X_FB.translation().norm() > 1e-9) continue;  // the handle sits off the blade centre
+    blade = true;
+    // The blade's thin axis is the frame's z (the face normal); tolerance: rounding.
+    const Eigen::Vector3d thin_R = b.X_FB.linear() * Vector3d::UnitX() * b.half_extents_m.x();
+    EXPECT_NEAR(std::abs(thin_R.z()), 0.005, 1e-9);
+    EXPECT_NEAR(b.half_extents_m.y(), 0.0674, 1e-12);
+  }
+  EXPECT_TRUE(blade);
+  const std::vector<Eigen::AlignedBox3d> fixed = world.tableAndNetBoxes();
+  ASSERT_EQ(fixed.size(), 2u);
+  EXPECT_NEAR(fixed[0].max().z(), world.tableHeight(), 1e-12);
+  EXPECT_NEAR(fixed[0].max().y(), 1.37, 1e-12);
+  EXPECT_NEAR(fixed[1].max().z() - world.tableHeight(), 0.1525, 1e-12);
+}
+
 TEST_F(WorldTest, RacketPoseMatchesCoreWamKinematics) {
   // The MJCF against core/kinematics/wam_kinematics.h: same DH table, base from the model, racket offset
   // from the model; MuJoCo's racket pose must equal core's forward kinematics.

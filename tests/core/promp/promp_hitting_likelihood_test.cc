@@ -20,6 +20,9 @@ class IdentityKinematics final : public ForwardKinematics {
     p_W = q;
     J_W.setIdentity();
   }
+  Eigen::Isometry3d taskPose(const Eigen::Ref<const Eigen::VectorXd>& q) const override {
+    return Eigen::Isometry3d(Eigen::Translation3d(Eigen::Vector3d(q)));
+  }
 };
 
 // A racket sweeping 1 m along x over its phase, with 2 cm spread.

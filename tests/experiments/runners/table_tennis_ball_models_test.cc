@@ -58,11 +58,12 @@ TEST(PolicyBallModels, LearnedBallModelsDriveTheBestPolicy) {
   // reach the policy at all (lattice interpolation, horizon): the policy moves for some ball,
   // instead of refusing every one, as it did while the grid left the TVAE's horizon.
   EXPECT_LT(testing::columnNumber(*cells.at("tvae"), "refused"), 1.0);
-  // Every ball the policy did not move for has exactly one reason (threshold, no plan, t0 never
-  // came): the reasons' rates add up to the refusal rate (12 trials: exact in binary up to
+  // Every ball the policy did not move for has exactly one reason (threshold, keep-out, no plan,
+  // t0 never came): the reasons' rates add up to the refusal rate (12 trials: exact in binary up to
   // round-off, 1e-9).
   for (const auto& [name, row] : cells) {
     EXPECT_NEAR(testing::columnNumber(*row, "refused_threshold") +
+                    testing::columnNumber(*row, "refused_keep_out") +
                     testing::columnNumber(*row, "refused_no_plan") +
                     testing::columnNumber(*row, "refused_waiting"),
                 testing::columnNumber(*row, "refused"), 1e-9)
