@@ -1,8 +1,11 @@
 # Thesis table 2.3: the same ProMP (trained once from 8 teacher demonstrations recorded in MuJoCo,
 # Algorithm 1) with re-planning on/off and a uniform or Gaussian (z ~ N(0.5, 0.1)) hit-time prior,
-# the ball gun fixed. Geometric vision: every 180 Hz frame projected into the world's 4 ceiling
-# cameras (1.3 px noise, 5% of the reports lost, 5% replaced by a random pixel), robust consensus,
-# the chi-square tracker (experiments/lab/policy_vision.h). Latencies as on a real robot: each
+# the ball gun fixed. Rendered vision: at every 180 Hz frame the world's 4 ceiling cameras are
+# rendered (OSMesa; tracked regions once the tracker holds the ball), the trained detector finds
+# the ball in each image, robust consensus and the chi-square tracker give its position
+# (experiments/lab/policy_vision.h); frames after the stroke is sent are not rendered (nothing
+# reads them). `--set params.vision.mode=geometric` instead projects the true ball into the same
+# cameras (1.3 px noise, 5% of the reports lost, 5% replaced by a random pixel). Latencies as on a real robot: each
 # frame reaches the policy 8 ms after its capture (vision.latency_s; derived in
 # experiments/lab/policy_vision.h) and a plan takes effect 4 ms after its cycle starts
 # (planning_time_s; BM_ReplanCycle/0 rounded up, experiments/lab/policy_forecasters.h). Every
@@ -37,7 +40,7 @@ params:
   # confirmed in configs/safety.yaml.
   log_likelihood_threshold: -2
   replan_interval_s: 0.0166667   # the thesis's 60 Hz vision rate
-  vision: {mode: geometric, pixel_noise_px: 1.3, detection_miss_prob: 0.05, detection_outlier_prob: 0.05}
+  vision: {mode: rendered, pixel_noise_px: 1.3, detection_miss_prob: 0.05, detection_outlier_prob: 0.05}
   gun: {speed_mps: 6.0, speed_spread_mps: 0.3, elevation_rad: 0.35, elevation_spread_rad: 0.05}
 reference:
   source: "Thesis, table 2.3 (real WAM, 4 cameras at 60 Hz)"

@@ -18,6 +18,10 @@ class Policy {
   virtual std::string name() const = 0;
   virtual void reset(RobotInterface& robot) = 0;
   virtual void update(RobotInterface& robot, BallObserver& observer) = 0;
+  // Whether later observations can still change what the policy does for this ball. False once
+  // its movement is fixed (a stroke executing, or the ball given up), so a simulation may stop
+  // producing frames that nobody reads.
+  virtual bool observing() const { return true; }
 };
 
 }  // namespace ttlab::policies

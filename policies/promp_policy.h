@@ -145,6 +145,10 @@ class ProMPPolicy final : public Policy {
   std::string name() const override { return "promp"; }
   void reset(RobotInterface& robot) override;
   void update(RobotInterface& robot, BallObserver& observer) override;
+  // Until the stroke is sent (or the ball refused for good): no plan is made after t0.
+  bool observing() const override {
+    return phase_ != PolicyPhase::kExecuting && phase_ != PolicyPhase::kDone;
+  }
 
   // Lines 6-8 for the observations so far, at robot time now_s with the arm in state `robot`
   // (t0 searched from now_s); stores the plan as the one in force and returns it. Public for the

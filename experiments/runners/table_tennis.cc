@@ -26,7 +26,8 @@
 // crossed the net plane above the table), hit_offset_cm (ball centre to blade centre in the face
 // plane at the hit: the controller's tracking error plus the plan's), hit_phase (the executed
 // plan's most likely hitting phase z; NaN for the teacher), obs_rate and obs_error_cm (frames
-// released with a position, and their mean error against the truth), why the policy did not move
+// released with a position, and their mean error against the truth, over the frames the policy
+// observed: until its stroke was sent or the ball refused for good), why the policy did not move
 // (refused_threshold, refused_keep_out, refused_no_plan, refused_waiting, refused_loglik, plans:
 // appendRefusal).
 // Keep-out (`keep_out`, default on; policies/promp_policy.h): the policy gets the world's table
@@ -43,6 +44,8 @@
 // after it starts (policies/promp_policy.h; default: the forecaster's measured cycle time,
 // experiments/lab/policy_forecasters.h). Both are fixed numbers, not wall-clock measurements:
 // results depend only on the config and seed.
+//
+// The summary row names the policy's vision mode (vision_mode: truth_noise, geometric, rendered).
 //
 // bootstrap: {resamples: N, sample_trials: M} (thesis fig. 2.11): N resamples of M trials drawn
 // with replacement from the cell's trials; the cell's summary row (stat "all") gains the
@@ -492,8 +495,11 @@ class TableTennis final : public Experiment {
 
   std::vector<ResultRow> aggregate(const std::vector<TrialRecord>& trials) const override {
     std::vector<ResultRow> rows = Experiment::aggregate(trials);
-    // What the ProMP was trained from.
+    // What the ProMP was trained from, and what the policy saw the ball through.
     for (const auto& [name, value] : prepared_) rows.front().add(name, value);
+    if (setup_.policy == "promp") {
+      rows.front().add("vision_mode", std::string(visionModeName(setup_.vision.mode)));
+    }
     if (bootstrap_resamples_ == 0 || trials.empty()) return rows;
     rows.front().columns.insert(rows.front().columns.begin(), {"stat", std::string("all")});
     // Counts of k hits / successes among bootstrap_trials_ resampled trials.
@@ -555,7 +561,11 @@ class TableTennis final : public Experiment {
     policies::ProMPPolicy policy(model_, forecaster_, setup_.promp, rng());
     episode.setRobotDesired([&](double t) { return robot.desired(t); },
                           [&] { return robot.commandEnd(); });
-    episode.setFrameCallback([&](const sim::CameraFrame& f, const sim::World& w) { observer.onFrame(f, w); });
+    // Frames after the policy stopped observing are not rendered or detected: nothing reads them
+    // (the judge sees the simulation itself). The video trial renders them all.
+    episode.setFrameCallback([&](const sim::CameraFrame& f, const sim::World& w) {
+      if (video || policy.observing()) observer.onFrame(f, w);
+    });
     policy.reset(robot);
     StrokeProbe probe;
     while (episode.step()) {

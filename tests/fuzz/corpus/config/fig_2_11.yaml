@@ -3,7 +3,8 @@
 # re-planning and the Gaussian hit-time prior. Rates per cell with 95% intervals, and the thesis's
 # bootstrap histograms: 5000 resamples of 50 trials (rows with stat "bootstrap"; 5th/95th
 # percentiles in the cell's "all" row). The teacher baseline: `--set params.policy=teacher`.
-# Latencies and judging as configs/table_2_3.yaml (8 ms vision, 4 ms planning, the whole motion).
+# Vision, latencies and judging as configs/table_2_3.yaml (rendered cameras, 8 ms vision, 4 ms
+# planning, the whole motion; `--set params.vision.mode=geometric` for projected detections).
 #
 # Seeds: reporting seed 211 (`seed:`), which no choice looked at; the teacher was chosen on
 # configs/table_2_3.yaml's development seed 7777, the threshold on configs/safety.yaml's 71.
@@ -37,7 +38,7 @@ params:
   forecaster: physics
   log_likelihood_threshold: -2   # chosen and confirmed in configs/safety.yaml
   replan_interval_s: 0.0166667
-  vision: {mode: geometric, pixel_noise_px: 1.3, detection_miss_prob: 0.05, detection_outlier_prob: 0.05}
+  vision: {mode: rendered, pixel_noise_px: 1.3, detection_miss_prob: 0.05, detection_outlier_prob: 0.05}
   bootstrap: {resamples: 5000, sample_trials: 50}
   gun: {speed_mps: 6.0, speed_spread_mps: 0.3, elevation_rad: 0.35, elevation_spread_rad: 0.05}
 reference:

@@ -4,14 +4,19 @@
 # 910 balls each (10,010 in all). The same ProMP (demonstrations on the ordinary gun) and the best
 # table-2.3 policy (re-planning, Gaussian hit-time prior); geometric vision through the world's 4
 # cameras, the consensus and the tracker; latencies and whole-motion judging as
-# configs/table_2_3.yaml. The policy's only guard is its likelihood threshold: `refused` counts
-# balls it did not move for, `dangerous` executed trajectories the judge faulted anywhere in the
-# motion, return included (must be 0; with 0 of N the 95% upper bound is 3/N, the rule of three).
+# configs/table_2_3.yaml. The policy's guards are its likelihood threshold (thesis 2.3.5) and the
+# keep-out check of the stroke against the table and the net (policies/promp_policy.h): `refused`
+# counts balls it did not move for (refused_threshold, refused_keep_out say why), `dangerous`
+# executed trajectories the judge faulted anywhere in the motion, return included (must be 0;
+# with 0 of N the 95% upper bound is 3/N, the rule of three).
 # Ordinary balls must still be hit at table 2.3's rate: safety bought by refusing them is not.
 #
 # Seeds: development seed 71, on which the threshold was chosen between table 2.3's old -10 and
-# -2 (`--seed 71 --set trials=50 --set 'sweep.log_likelihood_threshold=[-10,-2]'`); reporting
-# seed 7171 (`seed:`), held out from that choice, which confirms it. The CI test runs seed 717.
+# -2 (`--seed 71 --set trials=50 --set 'sweep.log_likelihood_threshold=[-10,-2]'`, whole-motion
+# judge and keep-out check): 0 dangerous at both; ordinary balls hit 1.00 at both (success 0.90 at
+# -10, 0.88 at -2); the robot moved for 88% of net-roll balls at -10 and 66% at -2, and for 100%
+# and 76% of short ones. -2 refuses more of the balls not to chase at no cost on ordinary ones.
+# Reporting seed 7171 (`seed:`), held out from that choice, confirms it. The CI test runs seed 717.
 # Full run: `ttlab run configs/safety.yaml -j 2` (a whole-machine job on 2 cores).
 experiment: table_tennis
 description: "Refusals and dangerous trajectories per ball class (ordinary vs balls not to chase)"
