@@ -34,8 +34,10 @@ const std::string kConfigs = std::string(TTLAB_TEST_SOURCE_DIR) + "/configs/";
 const std::string kTable31 = "run " + kConfigs +
                              "table_3_1.yaml --set trials=400 --set 'sweep.cameras=[4, 8]' "
                              "--set 'sweep.detection_outlier_prob=[0.1, 0.5]'";
-const std::string kTable23 =
-    "run " + kConfigs + "table_2_3.yaml --set trials=3 --set 'sweep.hit_prior=[gaussian]'";
+// Geometric vision: the harness's resume is under test, and rendering would only add set-up time.
+const std::string kTable23 = "run " + kConfigs +
+                             "table_2_3.yaml --set trials=3 --set 'sweep.hit_prior=[gaussian]' "
+                             "--set params.vision.mode=geometric";
 
 // Starts `ttlab ARGS` (quiet) and returns its pid; the shell execs, so the pid is ttlab's.
 pid_t start(const std::string& args) {

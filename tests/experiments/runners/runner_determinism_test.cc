@@ -48,8 +48,10 @@ const std::vector<TinyRun>& tinyRuns() {
       {"promp_conditioning_accuracy", "table_2_1.yaml", {"trials=4", "sweep.kd=[35, 70]"}},
       {"promp_parameter_convergence", "fig_2_7.yaml",
        {"trials=2", "sweep.demos=[5]", "params.samples_per_demo=20", "params.iterations=5"}},
+      // Rendered vision's determinism: table_tennis_test.cc, ResultsDependOnlyOnConfigAndSeed.
       {"table_tennis", "table_2_3.yaml",
-       {"trials=2", "sweep.replanning=[true]", "sweep.hit_prior=[gaussian]"}},
+       {"trials=2", "sweep.replanning=[true]", "sweep.hit_prior=[gaussian]",
+        "params.vision.mode=geometric"}},
       {"tracker_reliability", "tracker_reliability.yaml",
        {"trials=2", "sweep.detection_outlier_prob=[0.25]", "params.flights.source=physics"}},
       {"vision_agreement", "vision_agreement.yaml",

@@ -11,25 +11,23 @@
 namespace ttlab::experiments {
 namespace {
 
-// 32 trials per cell, sized from the cells' measured rates (configs/table_2_3.yaml, seed 23, 100
-// trials per cell with the default latencies and whole-motion judging): hit 0.61 / 0.92 / 1.00 /
-// 1.00 and success 0.23 / 0.75 / 0.51 / 0.89 for no re-planning uniform / gaussian, re-planning
-// uniform / gaussian (0 dangerous in 400). At these rates the point-estimate checks below fail by
-// chance with probability under 1% in all: the best cell's hit >= 0.95 (two misses in 32 at the
-// 500-trial miss rate 0.002: 0.2%), re-planning not lowering the Gaussian cell's hit rate (all 32
-// no-re-planning balls hit, 0.92^32 = 7%, and a re-planning miss, 6%: 0.4%), the best cell's
-// success >= 0.70 (binomial(32, 0.89) <= 22: 0.03%), the Gaussian prior's success gain with
-// re-planning (gap 0.38, sd of the difference 0.10: 0.02%); the rest are further from chance.
-// Re-planning's hit gain with the Gaussian prior is too small to be checked strictly at this size
-// (1.00 vs 0.92 needs ~64 trials per cell for a 0.5% false alarm); it is checked pooled over both
-// priors instead. A real regression (a cell losing its ordering, the best cell falling below its
-// targets, any dangerous stroke) fails these.
+// 40 trials per cell of the default config (rendered vision), sized from the cells' measured rates
+// (experiments/results/table_2_3: seed 23, 500 trials per cell): hit 0.60 / 0.90 / 1.00 / 1.00 and
+// success 0.12 / 0.82 / 0.53 / 0.87 for no re-planning uniform / gaussian, re-planning uniform /
+// gaussian (0 dangerous in 2000). At these rates the point-estimate checks below fail by chance
+// with probability under 0.3% in all (union bound over the checks, exact binomials): the best
+// cell's success >= 0.70 (binomial(40, 0.87) <= 27: 0.12%), re-planning not lowering the Gaussian
+// cell's hit rate (0.12%), the Gaussian prior's success gain with re-planning (0.04%), the best
+// cell's hit >= 0.95 (3 misses in 40 at the miss rate 0.002: 0.007%); the rest are further from
+// chance. Re-planning's hit gain with the Gaussian prior (1.00 vs 0.90) is checked pooled over both
+// priors rather than strictly per prior. A real regression (a cell losing its ordering, the best
+// cell falling below its targets, any dangerous stroke) fails these.
 TEST(PolicyTable23, CiSizedRunKeepsTheThesisOrderingAndTargets) {
   testing::TempDir dir;
   RunOptions options;
   options.config_path = std::string(TTLAB_TEST_SOURCE_DIR) + "/configs/table_2_3.yaml";
   options.out_dir = dir.str();
-  options.overrides = {"trials=32"};
+  options.overrides = {"trials=40"};
   options.jobs = 2;
   options.progress = false;
   const RunSummary summary = runExperimentConfig(options);
@@ -38,7 +36,8 @@ TEST(PolicyTable23, CiSizedRunKeepsTheThesisOrderingAndTargets) {
   for (const ResultRow& row : summary.rows) {
     const std::string name = testing::columnText(row, "replanning") + "/" + testing::columnText(row, "hit_prior");
     cells[name] = &row;
-    EXPECT_EQ(testing::columnNumber(row, "trials"), 32.0);
+    EXPECT_EQ(testing::columnNumber(row, "trials"), 40.0);
+    EXPECT_EQ(testing::columnText(row, "vision_mode"), "rendered");  // the default, through the cameras
     // The claim, exactly: no executed stroke is dangerous anywhere in its motion (return
     // included), no trial timed out with the arm still moving, no double hit (issue #3).
     EXPECT_EQ(testing::columnNumber(row, "dangerous"), 0.0) << name;
