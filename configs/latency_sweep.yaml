@@ -1,6 +1,7 @@
 # Where the best table-2.3 policy (re-planning, Gaussian hit-time prior; configs/table_2_3.yaml)
 # breaks as the loop gets slower: vision latency (capture to observation) 0 / 10 / 20 / 40 ms x
-# planning time (a cycle's plan takes effect this long after it starts) 0 / 5 / 10 ms. Everything
+# planning time (a cycle's plan takes effect this long after it starts) 0 / 5 / 10 ms, and beyond
+# (vision 80 / 160 / 320 ms, planning 20 / 50 / 100 ms) to find where it breaks. Everything
 # else as table_2_3.yaml, including its ProMP and its teacher. The defaults of both latencies
 # (vision 8 ms, planning 4 ms for the physics forecaster) are derived in
 # experiments/lab/policy_vision.h and experiments/lab/policy_forecasters.h.
@@ -11,10 +12,10 @@
 experiment: table_tennis
 description: "Best table-2.3 cell vs vision latency and planning time"
 seed: 2323
-trials: 200
+trials: 50
 sweep:
-  vision.latency_s: [0.0, 0.01, 0.02, 0.04]
-  planning_time_s: [0.0, 0.005, 0.01]
+  vision.latency_s: [0.0, 0.01, 0.02, 0.04, 0.08, 0.16, 0.32]
+  planning_time_s: [0.0, 0.005, 0.01, 0.02, 0.05, 0.1]
 params:
   policy: promp
   demos: 8
