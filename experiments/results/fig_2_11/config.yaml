@@ -29,7 +29,7 @@ params:
   log_likelihood_threshold: -2
   replan_interval_s: 0.0166667
   vision:
-    mode: geometric
+    mode: rendered
     pixel_noise_px: 1.3
     detection_miss_prob: 0.05
     detection_outlier_prob: 0.05
@@ -64,5 +64,5 @@ plots:
     title: "Bootstrap success rate (5000 x 50 trials)"
     style: linespoints
 provenance:
-  git_commit: "b03ac255f5703f7c0da86bd34250b182cd73b833"
+  git_commit: "c99617350af4e56a837e8e486b1b53b2f85f529a"
   config: "configs/fig_2_11.yaml"

@@ -25,7 +25,7 @@ params:
   log_likelihood_threshold: -2
   replan_interval_s: 0.0166667
   vision:
-    mode: geometric
+    mode: rendered
     pixel_noise_px: 1.3
     detection_miss_prob: 0.05
     detection_outlier_prob: 0.05
@@ -54,5 +54,5 @@ reference:
       hit_rate: 0.967
       success_rate: 0.677
 provenance:
-  git_commit: "affe4b05004c65ec64ecca7afcc4fa3d7eeabe40"
+  git_commit: "98c239234f5e0b7050f698f067bdefbd52f3a180"
   config: "configs/table_2_3.yaml"
