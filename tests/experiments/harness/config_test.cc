@@ -159,7 +159,7 @@ TEST(ConfigTest, SetAddressesOneSweepEntryWhoseKeyIsAParamsPath) {
   // The shipped config whose sweep key is a path: the entry is replaced, not nested below it.
   RunOptions options;
   options.config_path = std::string(TTLAB_TEST_SOURCE_DIR) + "/configs/latency_sweep.yaml";
-  options.overrides = {"sweep.vision.latency_s=[0,0.01]"};
+  options.overrides = {"sweep.vision.latency_s=[0,0.01]", "sweep.planning_time_s=[0,0.005,0.01]"};
   const ResolvedConfig latency = resolveConfig(options);
   EXPECT_EQ(latency.sweep_keys, (std::vector<std::string>{"vision.latency_s", "planning_time_s"}));
   EXPECT_EQ(latency.cells.size(), 2u * 3u);
