@@ -1,9 +1,9 @@
 // Forward-kinematics interface used by the task-space ProMP operators (thesis section 2.3.2):
 // the world position p_W of one task point (e.g. the racket centre) and its Jacobian
 // J_W = d p_W / d q for joint positions q, and the pose X_WT of the task frame T attached there
-// (the policy's keep-out check places the racket's geometry with it). Units: metres, radians. Implementations must be
-// thread-compatible (const calls from many threads) and must not allocate in positionJacobian,
-// which runs inside the conditioning hot path.
+// (the policy's keep-out check places the racket's geometry with it). Units: metres, radians.
+// Implementations must be thread-compatible (const calls from many threads) and must not
+// allocate in positionJacobian, which runs inside the conditioning hot path.
 #pragma once
 
 #include <Eigen/Core>
