@@ -9,6 +9,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <functional>
+#include <string_view>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -59,6 +61,7 @@ struct GlContext {
                     eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, context) == EGL_TRUE;
     TTLAB_CHECK(ok, "Renderer", "eglMakeCurrent failed, error ", eglGetError());
   }
+  void release() { eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT); }
 };
 #else
 struct GlContext {
@@ -78,8 +81,23 @@ struct GlContext {
                                       kDefaultFramebufferPx, kDefaultFramebufferPx);
     TTLAB_CHECK(ok, "Renderer", "OSMesaMakeCurrent failed");
   }
+  void release() { OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0); }
 };
 #endif
+
+// The context is current only while a Renderer call runs. A context left current in a thread
+// that has moved on is still touched by that thread's next make-current (Mesa flushes and unbinds
+// it) while another thread may be drawing with it: that crashed renderers handed between threads.
+class CurrentDuringCall {
+ public:
+  explicit CurrentDuringCall(GlContext& gl) : gl_(gl) { gl_.makeCurrent(); }
+  ~CurrentDuringCall() { gl_.release(); }
+  CurrentDuringCall(const CurrentDuringCall&) = delete;
+  CurrentDuringCall& operator=(const CurrentDuringCall&) = delete;
+
+ private:
+  GlContext& gl_;
+};
 
 namespace {
 
@@ -96,6 +114,21 @@ void checkRenderOptions(const mjModel* model, const RenderOptions& options) {
               ", expected >= 0 (0: model's)");
   TTLAB_CHECK(options.max_geoms > 0, "Renderer", "max_geoms is ", options.max_geoms,
               ", expected > 0");
+}
+
+// What an mjrContext is made from: every array of the model (its one buffer) and the visual and
+// statistic settings (mjr_makeContext reads both).
+std::size_t modelContentHash(const mjModel* model) {
+  const auto bytes = [](const void* p, std::size_t n) {
+    return std::hash<std::string_view>{}(std::string_view(static_cast<const char*>(p), n));
+  };
+  std::size_t h = bytes(model->buffer, static_cast<std::size_t>(model->nbuffer));
+  for (const std::size_t part : {bytes(&model->vis, sizeof(model->vis)),
+                                 bytes(&model->stat, sizeof(model->stat)),
+                                 static_cast<std::size_t>(model->nbuffer)}) {
+    h ^= part + 0x9e3779b97f4a7c15ull + (h << 6) + (h >> 2);
+  }
+  return h;
 }
 
 // A copy of `model` with this renderer's offscreen buffer size, multisampling, curve tessellation
@@ -123,8 +156,9 @@ mjModel* renderModel(const mjModel* model, const RenderOptions& options, int buf
 
 Renderer::Renderer(const mjModel* model, const RenderOptions& options,
                    const std::vector<std::string>& camera_names)
-    : model_(model), options_(options) {
+    : model_(model), model_content_hash_(0), options_(options) {
   checkRenderOptions(model, options);
+  model_content_hash_ = modelContentHash(model);
   TTLAB_CHECK(model->ncam > 0, "Renderer", "model has no cameras");
 
   if (camera_names.empty()) {
@@ -158,7 +192,7 @@ Renderer::Renderer(const mjModel* model, const RenderOptions& options,
   const int buffer_height_px = tile_rows_ * options.height_px;
 
   gl_ = std::make_unique<GlContext>();
-  makeCurrent();
+  const CurrentDuringCall current(*gl_);
 
   // The offscreen buffer size, multisampling, curve tessellation and plane grids are read from
   // the model when the context is made, so a copy carries this renderer's values.
@@ -188,13 +222,18 @@ Renderer::Renderer(const mjModel* model, const RenderOptions& options,
 }
 
 Renderer::~Renderer() {
-  makeCurrent();
+  const CurrentDuringCall current(*gl_);
   mjr_freeContext(&context_);
   mjv_freeScene(&scene_);
 }
 
-void Renderer::makeCurrent() {
-  gl_->makeCurrent();
+bool Renderer::rebind(const mjModel* model) {
+  TTLAB_CHECK(model != nullptr, "Renderer::rebind", "model is null");
+  // The address alone proves nothing: the next episode's model may be allocated where the last
+  // one was freed.
+  if (modelContentHash(model) != model_content_hash_) return false;
+  model_ = model;
+  return true;
 }
 
 mjrRect Renderer::tileViewport(int index) const {
@@ -239,7 +278,7 @@ void Renderer::render(mjData* data, std::vector<CameraImage>& frames) {
   const int n = numCameras();
   prepareFrames(data, frames);
 
-  makeCurrent();
+  const CurrentDuringCall current(*gl_);
   // The geoms do not depend on the camera (mjr_render sorts transparent ones per camera), so the
   // scene is built once and only its camera changes.
   mjv_updateScene(model_, data, &option_, nullptr, &cameras_[0], mjCAT_ALL, &scene_);
@@ -272,7 +311,7 @@ void Renderer::renderRegions(mjData* data, const std::vector<PixelRect>& regions
               " regions, expected one per camera (", n, ")");
   prepareFrames(data, frames);
 
-  makeCurrent();
+  const CurrentDuringCall current(*gl_);
   mjv_updateScene(model_, data, &option_, nullptr, &cameras_[0], mjCAT_ALL, &scene_);
   all_geoms_.assign(scene_.geoms, scene_.geoms + scene_.ngeom);
   drawn_geoms_.assign(n, 0);

@@ -3,8 +3,9 @@
 // without a surface (the GPU's driver where one is present; MuJoCo's sample/record.cc under
 // MJ_EGL). Everything below the context is the same code.
 //
-// Each Renderer owns one OpenGL context (OSMesa or EGL), one mjrContext and one mjvScene; it makes its context
-// current at every call, so it may be used from any thread, but by one thread at a time. All
+// Each Renderer owns one OpenGL context (OSMesa or EGL), one mjrContext and one mjvScene; its
+// context is current only during each of its calls, so it may be used from any thread, and be
+// handed from one thread to another, but used by one thread at a time. All
 // OSMesa contexts of a process share one llvmpipe rasterizer behind a lock, so more threads do not
 // give more images per second (two processes gave 1.5x when measured).
 // llvmpipe's own rasterizer threads (LP_NUM_THREADS, default: one per core) do help.
@@ -60,6 +61,8 @@ struct RenderOptions {
   // Lighting grid of plane geoms (their third size, rendering only) [m]; 0 keeps the model's.
   double plane_grid_m = 1.0;
   int max_geoms = 2000;  // capacity of the abstract scene
+
+  bool operator==(const RenderOptions&) const = default;
 };
 
 struct RgbImage {
@@ -119,12 +122,19 @@ class Renderer {
   const std::vector<int>& drawnGeoms() const { return drawn_geoms_; }
   int sceneGeoms() const { return static_cast<int>(all_geoms_.size()); }
 
+  // Points the renderer at `model`, which must have the content of the model it was made for
+  // (the same scene loaded again, as every episode's World does): the OpenGL context keeps the
+  // meshes, textures and plane grids uploaded from that one, so reusing it skips the context's
+  // creation, which costs more than a tracked trial's rendering. Content = the model's arrays and
+  // its visual and statistic settings, compared by a 64-bit hash. Returns false, changing nothing,
+  // if they differ. `model` must outlive its use.
+  bool rebind(const mjModel* model);
+
   int numCameras() const { return static_cast<int>(cameras_.size()); }
   const std::vector<int>& cameraIds() const { return camera_ids_; }
   const RenderOptions& options() const { return options_; }
 
  private:
-  void makeCurrent();
   mjrRect tileViewport(int index) const;
   void copyTile(int index, int buffer_width_px, CameraImage& frame) const;
   void prepareFrames(const mjData* data, std::vector<CameraImage>& frames) const;
@@ -132,6 +142,7 @@ class Renderer {
   void cullGeoms(const mjvGLCamera& camera, double aspect);
 
   const mjModel* model_;
+  std::size_t model_content_hash_;
   RenderOptions options_;
   std::vector<int> camera_ids_;
   std::vector<std::string> camera_names_;

@@ -26,6 +26,22 @@ void BallTracker::reset() {
   bootstrap_.clear();
   trajectory_.clear();
   frames_since_accept_ = 0;
+  gate_current_ = false;
+}
+
+const BallTracker::Gate& BallTracker::gate(double t_s) {
+  TTLAB_CHECK(tracking(), "BallTracker::gate", "no trajectory to forecast from at t = ", t_s, " s");
+  if (gate_current_ && gate_.t_s == t_s) return gate_;
+  // No samples are asked for, so nothing is drawn: the engine only fills the signature.
+  std::mt19937_64 unused_rng(0);
+  const ForecastGrid grid{t_s, 1.0, 1};
+  const BallForecast f = forecaster_->forecast(trajectory_, grid, 0, unused_rng);
+  gate_.t_s = t_s;
+  gate_.mean_W = f.mean_WBall_m[0];
+  gate_.cov_W = f.cov_WBall_m2[0] +
+                config_.noise_std_m * config_.noise_std_m * Eigen::Matrix3d::Identity();
+  gate_current_ = true;
+  return gate_;
 }
 
 BallTracker::Decision BallTracker::update(const BallObservation& z, std::mt19937_64& rng) {
@@ -62,19 +78,26 @@ BallTracker::Decision BallTracker::update(const BallObservation& z, std::mt19937
     }
     bootstrap_.clear();
     frames_since_accept_ = 0;
+    gate_current_ = false;
     if (trajectory_.empty()) return Decision::kBootstrapping;
     return Decision::kStarted;
   }
 
-  const ForecastGrid grid{z.t_s, 1.0, 1};
-  const BallForecast f = forecaster_->forecast(trajectory_, grid, config_.forecast_samples, rng);
-  const Eigen::Matrix3d S =
-      f.cov_WBall_m2[0] + config_.noise_std_m * config_.noise_std_m * Eigen::Matrix3d::Identity();
-  const Eigen::Vector3d nu = z.p_WBall_m - f.mean_WBall_m[0];
-  const Eigen::LLT<Eigen::Matrix3d> llt(S);
+  Gate sampled;
+  if (config_.forecast_samples > 0) {
+    const ForecastGrid grid{z.t_s, 1.0, 1};
+    const BallForecast f = forecaster_->forecast(trajectory_, grid, config_.forecast_samples, rng);
+    sampled = {z.t_s, f.mean_WBall_m[0],
+               f.cov_WBall_m2[0] +
+                   config_.noise_std_m * config_.noise_std_m * Eigen::Matrix3d::Identity()};
+  }
+  const Gate& g = config_.forecast_samples > 0 ? sampled : gate(z.t_s);
+  const Eigen::Vector3d nu = z.p_WBall_m - g.mean_W;
+  const Eigen::LLT<Eigen::Matrix3d> llt(g.cov_W);
   last_d2_ = nu.dot(llt.solve(nu));
   if (!(last_d2_ <= config_.gate_chi2)) return Decision::kRejected;
   trajectory_.push_back(z);
+  gate_current_ = false;
   frames_since_accept_ = 0;
   return Decision::kAccepted;
 }

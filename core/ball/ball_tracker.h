@@ -43,6 +43,19 @@ class BallTracker {
   // One frame (time-ordered). `candidate` may be missing (NaN).
   Decision update(const BallObservation& candidate, std::mt19937_64& rng);
 
+  // The gate for a frame at t_s while tracking: the forecaster's N(m, C) for t_s from the
+  // trajectory so far, and S = C + noise_std_m^2 I (m and m^2, world frame). It is kept until the
+  // trajectory changes, so that update() of a frame at the same t_s gates with it instead of
+  // forecasting again (callers that place a search region first pay for one forecast, not two).
+  // gate() asks for no samples, so the forecaster must give moments without them; with
+  // forecast_samples > 0 update() forecasts itself instead, drawing from the rng it is given.
+  struct Gate {
+    double t_s = 0.0;
+    Eigen::Vector3d mean_W = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d cov_W = Eigen::Matrix3d::Zero();  // S
+  };
+  const Gate& gate(double t_s);
+
   // Accepted observations of the current flight, in time order (rejected frames left out).
   const std::vector<BallObservation>& trajectory() const { return trajectory_; }
   bool tracking() const { return !trajectory_.empty(); }
@@ -56,6 +69,8 @@ class BallTracker {
   std::vector<BallObservation> trajectory_;
   int frames_since_accept_ = 0;
   double last_d2_ = 0.0;
+  Gate gate_;
+  bool gate_current_ = false;  // gate_ is for the present trajectory_ at gate_.t_s
 };
 
 }  // namespace ttlab

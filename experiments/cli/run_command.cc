@@ -1,7 +1,9 @@
 // `ttlab run`, `ttlab merge` and `ttlab validate`: configs through the experiment harness.
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
+#include <thread>
 
 #include "default_config.h"
 #include "experiments/cli/interrupt.h"
@@ -43,6 +45,15 @@ RunOptions toOptions(const RunArgs& args) {
   options.progress = !args.quiet;
   if (!args.shard.empty()) options.shard = parseShardSpec(args.shard);
   return options;
+}
+
+// llvmpipe (OSMesa) gives every GL context rasterizer threads, one per core by default, read from
+// LP_NUM_THREADS when the first context is made. Once the run's own workers fill the cores those
+// threads only contend: at --jobs 2 on 2 cores, rendered table tennis took 14% less wall time and
+// 6% less CPU without them, with identical results. A value the user set is kept.
+void rasterizeInWorkersIfTheyFillTheCores(int jobs) {
+  if (jobs < static_cast<int>(std::thread::hardware_concurrency())) return;
+  ::setenv("LP_NUM_THREADS", "0", /*overwrite=*/0);
 }
 
 // CLI11 check of --shard: "" if valid, else the message.
@@ -104,6 +115,7 @@ TTLAB_REGISTER_SUBCOMMAND(
       return [args] {
         RunOptions options = toOptions(*args);
         options.cancel = &stopFlag();
+        rasterizeInWorkersIfTheyFillTheCores(options.jobs);
         installInterruptHandlers();
         // A shard writes no summary of its own; provenance belongs to a whole run.
         return reportRun(*args, args->shard.empty() ? runRecordingProvenance(options)

@@ -22,6 +22,8 @@ class FrameRenderer {
                              std::vector<sim::CameraImage>& frames) = 0;
   virtual int numCameras() const = 0;
   virtual const std::vector<int>& cameraIds() const = 0;
+  // sim::Renderer::rebind: true if it now draws `model` (the content it was made for).
+  virtual bool rebind(const mjModel* model) = 0;
 };
 
 // An MP4 file (fourcc mp4v) being written; the destructor finishes it.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <mutex>
 #include <optional>
 #include <stdexcept>
 
@@ -120,7 +121,35 @@ sim::PixelRect gateRegion(const vision::Camera& camera, const Eigen::Vector3d& m
                         static_cast<int>(std::ceil(uv->y() + half_v)) - top + 1};
 }
 
-PolicyVision::PolicyVision(PolicyVisionConfig config) : config_(std::move(config)) {}
+struct PolicyVision::IdleRenderers {
+  std::mutex mutex;
+  std::vector<std::unique_ptr<FrameRenderer>> renderers;
+};
+
+PolicyVision::PolicyVision(PolicyVisionConfig config)
+    : config_(std::move(config)), idle_renderers_(std::make_unique<IdleRenderers>()) {}
+
+PolicyVision::~PolicyVision() = default;
+
+std::unique_ptr<FrameRenderer> PolicyVision::borrowRenderer(const mjModel* model) const {
+  {
+    const std::lock_guard<std::mutex> lock(idle_renderers_->mutex);
+    auto& idle = idle_renderers_->renderers;
+    for (auto it = idle.begin(); it != idle.end(); ++it) {
+      if (!(*it)->rebind(model)) continue;
+      std::unique_ptr<FrameRenderer> renderer = std::move(*it);
+      idle.erase(it);
+      return renderer;
+    }
+  }
+  return media().makeRenderer(model, sim::RenderOptions{});
+}
+
+void PolicyVision::returnRenderer(std::unique_ptr<FrameRenderer> renderer) const {
+  if (!renderer) return;
+  const std::lock_guard<std::mutex> lock(idle_renderers_->mutex);
+  idle_renderers_->renderers.push_back(std::move(renderer));
+}
 
 void PolicyVision::prepare(std::mt19937_64& rng) {
   if (config_.mode == VisionMode::kRendered) {
@@ -169,7 +198,9 @@ VisionObserver::VisionObserver(const PolicyVision& vision, std::uint64_t seed,
 }
 
 VisionObserver::~VisionObserver() {
-  if (cameras_) cameras_->video.reset();  // finishes the file
+  if (!cameras_) return;
+  cameras_->video.reset();  // finishes the file
+  vision_.returnRenderer(std::move(cameras_->renderer));
 }
 
 int VisionObserver::poll(std::vector<BallObservation>* out) {
@@ -279,14 +310,11 @@ bool VisionObserver::setGateRegions(double t_s) {
       cams.video) {
     return false;
   }
-  // The tracker's own gating forecast for this frame (BallTracker::update).
-  const ForecastGrid grid{t_s, 1.0, 1};
-  const BallForecast f = forecaster_->forecast(tracker_->trajectory(), grid, 0, region_rng_);
-  const Eigen::Matrix3d S = f.cov_WBall_m2[0] + c.tracker.noise_std_m * c.tracker.noise_std_m *
-                                                    Eigen::Matrix3d::Identity();
+  // The tracker's own gate for this frame, which its update() then reuses.
+  const BallTracker::Gate& gate = tracker_->gate(t_s);
   cams.regions.resize(cams.rig.cameras.size());
   for (std::size_t i = 0; i < cams.rig.cameras.size(); ++i) {
-    cams.regions[i] = gateRegion(cams.rig.cameras[i], f.mean_WBall_m[0], S, c.tracker.gate_chi2,
+    cams.regions[i] = gateRegion(cams.rig.cameras[i], gate.mean_W, gate.cov_W, c.tracker.gate_chi2,
                                  cams.ball_radius_m, c.region_margin_px, c.region_min_px);
   }
   return true;
@@ -390,7 +418,7 @@ void VisionObserver::onFrame(const sim::CameraFrame& frame, const sim::World& wo
     cameras_->ball_radius_m = world.ballParams().radius_m;
     cameras_->workspace.reserve(2 * static_cast<int>(cameras_->rig.cameras.size()));
     if (c.mode == VisionMode::kRendered || !video_path_.empty()) {
-      cameras_->renderer = media().makeRenderer(world.model(), render_options);
+      cameras_->renderer = vision_.borrowRenderer(world.model());
       TTLAB_CHECK(cameras_->renderer->numCameras() == static_cast<int>(cameras_->rig.cameras.size()),
                   "VisionObserver", "renderer has ", cameras_->renderer->numCameras(),
                   " cameras, the rig ", cameras_->rig.cameras.size());

@@ -114,20 +114,32 @@ sim::PixelRect gateRegion(const vision::Camera& camera, const Eigen::Vector3d& m
                           const Eigen::Matrix3d& cov_W, double gate_chi2, double ball_radius_m,
                           double margin_px, int min_px);
 
-// What all observers of one cell share: the configuration and, in rendered mode, the detector.
+class FrameRenderer;
+
+// What all observers of one cell share: the configuration, in rendered mode the detector, and the
+// renderers of finished episodes, lent to the next observers (thread-safe): making one costs
+// more than a tracked trial's rendering.
 class PolicyVision {
  public:
   explicit PolicyVision(PolicyVisionConfig config);
+  ~PolicyVision();
   // Rendered mode: loads or trains the detector (renders `train_frames` frames). Otherwise nothing.
   void prepare(std::mt19937_64& rng);
   const PolicyVisionConfig& config() const { return config_; }
   const vision::BallClassifier& classifier() const { return classifier_; }
   bool prepared() const { return prepared_; }
 
+  // A renderer of `model`'s cameras with default sim::RenderOptions: an idle one rebound to
+  // `model` (FrameRenderer::rebind) if one fits, a new one otherwise. Give it back when done.
+  std::unique_ptr<FrameRenderer> borrowRenderer(const mjModel* model) const;
+  void returnRenderer(std::unique_ptr<FrameRenderer> renderer) const;
+
  private:
+  struct IdleRenderers;
   PolicyVisionConfig config_;
   vision::BallClassifier classifier_;
   bool prepared_ = false;
+  std::unique_ptr<IdleRenderers> idle_renderers_;
 };
 
 // One episode's observer; feed it every camera frame (Episode::setFrameCallback) and the clock.
@@ -194,7 +206,6 @@ class VisionObserver final : public policies::BallObserver {
   int gross_ = 0;
   double error_sum_m_ = 0.0;
   std::shared_ptr<const PhysicsForecaster> forecaster_;
-  std::mt19937_64 region_rng_{0};  // the region forecasts draw nothing; kept apart from rng_
   int region_frames_ = 0;
   int full_frames_ = 0;
   double rendered_pixels_ = 0.0;

@@ -8,9 +8,12 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <memory>
 #include <string>
+#include <barrier>
+#include <thread>
 #include <vector>
 
 #include "sim/camera_rig.h"
@@ -354,6 +357,108 @@ TEST(RendererWorldTest, RegionPixelsEqualTheFullImage) {
   EXPECT_LT(max_centroid_px, 0.01);
   // Culling must have happened somewhere, or the test would not check it.
   EXPECT_GT(culled_views, 0);
+}
+
+TEST(RendererWorldTest, ReboundRendererDrawsTheNextWorldLikeANewOne) {
+  // A renderer made for one episode's world, used (full and region frames), then rebound to the
+  // next episode's world (the same scene loaded again, the ball elsewhere), must give exactly the
+  // pixels of a renderer made for that world: nothing of the first world or of its last frame's
+  // viewport and frustum may leak into the next. Tolerance: none, both draw the same scene with
+  // the same state through the same llvmpipe code.
+  const BallState first{Eigen::Vector3d(0.3, -0.4, 1.1), Eigen::Vector3d::Zero(),
+                        Eigen::Vector3d::Zero()};
+  const BallState next{Eigen::Vector3d(-0.2, 0.8, 1.0), Eigen::Vector3d::Zero(),
+                       Eigen::Vector3d::Zero()};
+  std::vector<CameraImage> frames, reused_full, reused_regions, fresh_full, fresh_regions;
+  const std::vector<PixelRect> rects(4, PixelRect{250, 180, 64, 48});
+  auto reused = std::make_unique<World>();
+  reused->resetHome();
+  reused->setBall(first);
+  reused->forward();
+  Renderer renderer(reused->model(), RenderOptions{});
+  renderer.render(reused->data(), frames);
+  const std::vector<std::uint8_t> first_full = frames[0].image.rgb;
+  renderer.renderRegions(reused->data(), std::vector<PixelRect>(4, PixelRect{10, 20, 30, 40}), frames);
+  reused.reset();
+
+  World world;
+  world.resetHome();
+  world.setBall(next);
+  world.forward();
+  ASSERT_TRUE(renderer.rebind(world.model()));
+  renderer.renderRegions(world.data(), rects, reused_regions);
+  renderer.render(world.data(), reused_full);
+  Renderer fresh(world.model(), RenderOptions{});
+  fresh.renderRegions(world.data(), rects, fresh_regions);
+  fresh.render(world.data(), fresh_full);
+  ASSERT_EQ(reused_full.size(), 4u);
+  for (int c = 0; c < 4; ++c) {
+    EXPECT_EQ(reused_full[c].image.rgb, fresh_full[c].image.rgb) << reused_full[c].camera_name;
+    EXPECT_EQ(reused_regions[c].image.rgb, fresh_regions[c].image.rgb)
+        << reused_regions[c].camera_name;
+  }
+  // The ball moved between the worlds, so equal images are not stale ones.
+  EXPECT_NE(first_full, fresh_full[0].image.rgb);
+}
+
+TEST(RendererWorldTest, RebindRefusesADifferentScene) {
+  // The same number of cameras, 10 cm lower: as many geoms and meshes, other content. A rebind
+  // that compared sizes or camera names only would accept it.
+  World lab;
+  CeilingRigOptions lower;
+  lower.ceiling_height_m -= 0.1;
+  WorldConfig other_config;
+  other_config.cameras_mjcf = rigToMjcf(makeCeilingRig(lower));
+  World other(other_config);
+  ASSERT_EQ(other.model()->ncam, lab.model()->ncam);
+  ASSERT_EQ(other.model()->nbuffer, lab.model()->nbuffer);
+  Renderer renderer(lab.model(), RenderOptions{});
+  EXPECT_FALSE(renderer.rebind(other.model()));
+  World same;
+  EXPECT_TRUE(renderer.rebind(same.model()));
+}
+
+TEST_F(RendererTest, RendererHandedToAnotherThreadKeepsDrawing) {
+  // The pattern of a renderer pool, 30 times over: thread A draws with `handed`, hands it to
+  // thread B, and draws with a renderer of its own while B draws with `handed`. A context left
+  // current in A would be unbound by A's next make-current while B draws with it (it crashed
+  // runs that way; this test crashed in about one run of five with 1 hand-over, so it has 30).
+  // Every image must also stay that of a renderer used by one thread alone.
+  placeBall(Eigen::Vector3d(0.2, 0.3, 1.0));
+  Renderer handed(model_, RenderOptions{});
+  std::vector<CameraImage> expected;
+  handed.render(data_, expected);
+  mjData* data_b = mj_makeData(model_);
+  mj_copyData(data_b, model_, data_);
+  constexpr int kHandOvers = 30;
+  int mismatches_a = 0, mismatches_b = 0;
+  std::barrier step(2);
+  std::thread a([&] {
+    Renderer own(model_, RenderOptions{});
+    std::vector<CameraImage> frames;
+    for (int i = 0; i < kHandOvers; ++i) {
+      handed.render(data_, frames);
+      mismatches_a += frames[0].image.rgb != expected[0].image.rgb;
+      step.arrive_and_wait();  // handed over
+      own.render(data_, frames);
+      mismatches_a += frames[0].image.rgb != expected[0].image.rgb;
+      step.arrive_and_wait();  // handed back
+    }
+  });
+  std::thread b([&] {
+    std::vector<CameraImage> frames;
+    for (int i = 0; i < kHandOvers; ++i) {
+      step.arrive_and_wait();
+      handed.render(data_b, frames);
+      mismatches_b += frames[0].image.rgb != expected[0].image.rgb;
+      step.arrive_and_wait();
+    }
+  });
+  a.join();
+  b.join();
+  mj_deleteData(data_b);
+  EXPECT_EQ(mismatches_a, 0);
+  EXPECT_EQ(mismatches_b, 0);
 }
 
 TEST_F(RendererTest, RegionsAreClippedAndEmptyRegionsSkipTheCamera) {

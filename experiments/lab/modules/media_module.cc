@@ -41,6 +41,7 @@ class OsMesaRenderer final : public FrameRenderer {
   }
   int numCameras() const override { return renderer_.numCameras(); }
   const std::vector<int>& cameraIds() const override { return renderer_.cameraIds(); }
+  bool rebind(const mjModel* model) override { return renderer_.rebind(model); }
 
  private:
   sim::Renderer renderer_;

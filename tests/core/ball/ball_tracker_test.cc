@@ -91,6 +91,52 @@ TEST(BallTrackerTest, RestartsAfterLosingTheBall) {
   EXPECT_FALSE(tracker.tracking());
 }
 
+TEST(BallTrackerTest, GateIsTheForecastUpdateGatesWith) {
+  // gate(t) is the forecaster's N(m, C) from the accepted trajectory plus noise_std_m^2 I, and
+  // update() of a frame at t decides by it: a tracker asked for the gate first (as the rendered
+  // observer does, to place its regions) makes exactly the decisions of one that is not, over a
+  // stream with outliers, and its gate is recomputed once the trajectory grows. Exact equality:
+  // both run the same forecast on the same data.
+  auto rng = makeRng(3, {});
+  std::normal_distribution<double> noise(0.0, 0.01);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  FlightOptions o;
+  o.duration_s = 0.6;
+  const Flight f = simulateBallFlight(BallParams{}, TableGeometry{}, tableSurface(), launch(rng), o);
+  BallTracker asked(fastPhysics()), plain(fastPhysics());
+  std::mt19937_64 rng_asked(5), rng_plain(5);
+  int gated = 0, rejected = 0;
+  for (const FlightSample& s : f.samples) {
+    BallObservation z{s.t_s, s.state.p_W + Eigen::Vector3d(noise(rng), noise(rng), noise(rng))};
+    if (unit(rng) < 0.15) z.p_WBall_m += Eigen::Vector3d(0.0, 0.0, 0.2);  // an outlier
+    if (asked.tracking()) {
+      const BallTracker::Gate& g = asked.gate(z.t_s);
+      std::mt19937_64 unused(0);
+      const BallForecast direct = fastPhysics()->forecast(asked.trajectory(),
+                                                          ForecastGrid{z.t_s, 1.0, 1}, 0, unused);
+      EXPECT_EQ(g.mean_W, direct.mean_WBall_m[0]);
+      const double sd = BallTrackerConfig{}.noise_std_m;
+      EXPECT_EQ(g.cov_W, direct.cov_WBall_m2[0] + sd * sd * Eigen::Matrix3d::Identity());
+      ++gated;
+    }
+    const BallTracker::Decision a = asked.update(z, rng_asked);
+    const BallTracker::Decision b = plain.update(z, rng_plain);
+    ASSERT_EQ(a, b) << "t = " << z.t_s;
+    rejected += a == BallTracker::Decision::kRejected;
+    if (a == BallTracker::Decision::kAccepted || a == BallTracker::Decision::kRejected) {
+      EXPECT_EQ(asked.lastMahalanobis2(), plain.lastMahalanobis2());
+    }
+  }
+  EXPECT_GT(gated, 60);
+  EXPECT_GT(rejected, 5);  // the outliers reached the gate
+  EXPECT_EQ(asked.trajectory().size(), plain.trajectory().size());
+}
+
+TEST(BallTrackerTest, GateNeedsATrajectory) {
+  BallTracker tracker(fastPhysics());
+  EXPECT_THROW(tracker.gate(0.1), std::invalid_argument);
+}
+
 TEST(BallTrackerTest, RejectsANullForecaster) {
   try {
     BallTracker tracker(nullptr);

@@ -162,7 +162,10 @@ TEST(SafetyConfig, NoDangerousStrokeInAnyClassAndWideBallsAreRefused) {
   options.out_dir = dir.str();
   // Seed 717: neither the development seed the threshold was chosen on (71) nor the reporting
   // seed (7171).
-  options.overrides = {"trials=12", "seed=717"};
+  // Geometric vision: the guards under test do not depend on how the ball is seen, and rendered
+  // vision trains a detector per cell (11 cells); tests/experiments/runners/table_tennis_test.cc
+  // runs the rendered path.
+  options.overrides = {"trials=12", "seed=717", "params.vision.mode=geometric"};
   options.jobs = 2;
   options.progress = false;
   const RunSummary summary = runExperimentConfig(options);

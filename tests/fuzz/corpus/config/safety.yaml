@@ -2,8 +2,9 @@
 # will throw at a real robot (experiments/lab/policy_safety.h: net_roll, wide, short, long,
 # too_fast, topspin, backspin, sidespin, double_bounce, while_returning), one sweep cell per class,
 # 910 balls each (10,010 in all). The same ProMP (demonstrations on the ordinary gun) and the best
-# table-2.3 policy (re-planning, Gaussian hit-time prior); geometric vision through the world's 4
-# cameras, the consensus and the tracker; latencies and whole-motion judging as
+# table-2.3 policy (re-planning, Gaussian hit-time prior); rendered vision (the world's 4 cameras'
+# images, tracked regions, the detector, the consensus and the tracker; `--set
+# params.vision.mode=geometric` projects the ball instead); latencies and whole-motion judging as
 # configs/table_2_3.yaml. The policy's guards are its likelihood threshold (thesis 2.3.5) and the
 # keep-out check of the stroke against the table and the net (policies/promp_policy.h): `refused`
 # counts balls it did not move for (refused_threshold, refused_keep_out say why), `dangerous`
@@ -40,5 +41,6 @@ params:
   hit_prior: gaussian
   log_likelihood_threshold: -2
   replan_interval_s: 0.0166667
-  vision: {mode: geometric, pixel_noise_px: 1.3, detection_miss_prob: 0.05, detection_outlier_prob: 0.05}
+  # pixel_noise_px and the detection_* probabilities are geometric mode's stand-ins for the detector.
+  vision: {mode: rendered, pixel_noise_px: 1.3, detection_miss_prob: 0.05, detection_outlier_prob: 0.05}
   gun: {speed_mps: 6.0, speed_spread_mps: 0.3, elevation_rad: 0.35, elevation_spread_rad: 0.05}
