@@ -26,7 +26,7 @@ params:
   log_likelihood_threshold: -2
   replan_interval_s: 0.0166667
   vision:
-    mode: geometric
+    mode: rendered
     pixel_noise_px: 1.3
     detection_miss_prob: 0.05
     detection_outlier_prob: 0.05
@@ -36,5 +36,5 @@ params:
     elevation_rad: 0.35
     elevation_spread_rad: 0.05
 provenance:
-  git_commit: "c99617350af4e56a837e8e486b1b53b2f85f529a"
+  git_commit: "3cce13bcbf797ddbf799cd7e49e2822779861fe0"
   config: "configs/safety.yaml"
