@@ -34,14 +34,17 @@ const BallTracker::Gate& BallTracker::gate(double t_s) {
   if (gate_current_ && gate_.t_s == t_s) return gate_;
   // No samples are asked for, so nothing is drawn: the engine only fills the signature.
   std::mt19937_64 unused_rng(0);
-  const ForecastGrid grid{t_s, 1.0, 1};
-  const BallForecast f = forecaster_->forecast(trajectory_, grid, 0, unused_rng);
-  gate_.t_s = t_s;
-  gate_.mean_W = f.mean_WBall_m[0];
-  gate_.cov_W = f.cov_WBall_m2[0] +
-                config_.noise_std_m * config_.noise_std_m * Eigen::Matrix3d::Identity();
+  gate_ = forecastGate(t_s, 0, unused_rng);
   gate_current_ = true;
   return gate_;
+}
+
+BallTracker::Gate BallTracker::forecastGate(double t_s, int samples, std::mt19937_64& rng) const {
+  const ForecastGrid grid{t_s, 1.0, 1};
+  const BallForecast f = forecaster_->forecast(trajectory_, grid, samples, rng);
+  return {t_s, f.mean_WBall_m[0],
+          f.cov_WBall_m2[0] +
+              config_.noise_std_m * config_.noise_std_m * Eigen::Matrix3d::Identity()};
 }
 
 BallTracker::Decision BallTracker::update(const BallObservation& z, std::mt19937_64& rng) {
@@ -83,15 +86,9 @@ BallTracker::Decision BallTracker::update(const BallObservation& z, std::mt19937
     return Decision::kStarted;
   }
 
-  Gate sampled;
-  if (config_.forecast_samples > 0) {
-    const ForecastGrid grid{z.t_s, 1.0, 1};
-    const BallForecast f = forecaster_->forecast(trajectory_, grid, config_.forecast_samples, rng);
-    sampled = {z.t_s, f.mean_WBall_m[0],
-               f.cov_WBall_m2[0] +
-                   config_.noise_std_m * config_.noise_std_m * Eigen::Matrix3d::Identity()};
-  }
-  const Gate& g = config_.forecast_samples > 0 ? sampled : gate(z.t_s);
+  const Gate g = config_.forecast_samples > 0
+                     ? forecastGate(z.t_s, config_.forecast_samples, rng)
+                     : gate(z.t_s);
   const Eigen::Vector3d nu = z.p_WBall_m - g.mean_W;
   const Eigen::LLT<Eigen::Matrix3d> llt(g.cov_W);
   last_d2_ = nu.dot(llt.solve(nu));

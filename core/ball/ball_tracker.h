@@ -69,6 +69,8 @@ class BallTracker {
   std::vector<BallObservation> trajectory_;
   int frames_since_accept_ = 0;
   double last_d2_ = 0.0;
+  Gate forecastGate(double t_s, int samples, std::mt19937_64& rng) const;
+
   Gate gate_;
   bool gate_current_ = false;  // gate_ is for the present trajectory_ at gate_.t_s
 };
