@@ -8,9 +8,9 @@
 namespace ttlab::sim {
 namespace {
 
-// Bean grid in the spoon frame S (m): 4 along the handle, 2 across, just above the floor (x = 0).
-constexpr std::array<double, 4> kBeanGridZ{0.172, 0.184, 0.196, 0.208};
-constexpr std::array<double, 2> kBeanGridY{-0.012, 0.012};
+// Bean grid in the spoon frame S (m): 2 along the handle, 4 across, just above the floor (x = 0).
+constexpr std::array<double, 2> kBeanGridZ{0.183, 0.197};
+constexpr std::array<double, 4> kBeanGridY{-0.018, -0.006, 0.006, 0.018};
 constexpr double kBeanStartX = 0.0045;
 constexpr double kBeanJitter = 0.002;
 
@@ -138,8 +138,8 @@ void CoffeeWorld::reset(const ArmVector& q_rad, const Eigen::Vector3d& p_WMachin
   data_->qpos[spoon_qpos_ + 6] = q_WS.z();
   std::uniform_real_distribution<double> jitter(-kBeanJitter, kBeanJitter);
   for (int i = 0; i < numBeans(); ++i) {
-    const Eigen::Vector3d p_S(kBeanStartX, kBeanGridY[i % 2] + jitter(rng),
-                              kBeanGridZ[i / 2] + jitter(rng));
+    const Eigen::Vector3d p_S(kBeanStartX, kBeanGridY[i % 4] + jitter(rng),
+                              kBeanGridZ[i / 4] + jitter(rng));
     const Eigen::Vector3d p_W = X_WS * p_S;
     for (int k = 0; k < 3; ++k) data_->qpos[bean_qpos_[i] + k] = p_W[k];
     // Bean axis (its capsule's z) along the handle.

@@ -47,7 +47,7 @@ class CoffeeWorld {
   int numBeans() const { return static_cast<int>(bean_qpos_.size()); }
 
   // Time 0, the arm at rest at q_rad, the spoon at its flange, the machine's origin at
-  // p_WMachine, the grinder's at p_WGrinder, the beans lying in the scoop in a 4 x 2 grid (each
+  // p_WMachine, the grinder's at p_WGrinder, the beans lying in the scoop in a 2 x 4 grid (each
   // shifted by up to +-2 mm from `rng`) a few millimetres above its floor. Throws if q_rad is
   // outside the joint limits.
   void reset(const ArmVector& q_rad, const Eigen::Vector3d& p_WMachine,
