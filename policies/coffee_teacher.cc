@@ -109,11 +109,17 @@ std::optional<CoffeePour> CoffeeTeacher::planWith(const Eigen::Vector3d& p_WCent
   const auto q_above = solve(arm_, p_WLip, Eigen::Vector3d::UnitZ(), *q_centre);
   if (!q_above) return std::nullopt;
   std::vector<RobotJoints> tilt{*q_above};
+  constexpr double kHorizontal_rad = 0.5 * 3.14159265358979323846;
   for (int k = 1; k <= config_.tilt_knots; ++k) {
     const double angle = tilt_rad * k / config_.tilt_knots;
     const Eigen::Vector3d n_W =
         std::cos(angle) * Eigen::Vector3d::UnitZ() + std::sin(angle) * side_W;
-    const auto q = solve(arm_, p_WLip, n_W, tilt.back());
+    const double descent =
+        tilt_rad > kHorizontal_rad
+            ? std::max(0.0, (angle - kHorizontal_rad) / (tilt_rad - kHorizontal_rad))
+            : 0.0;
+    const Eigen::Vector3d p_WLipNow = p_WLip - descent * config_.pour_drop_m * Eigen::Vector3d::UnitZ();
+    const auto q = solve(arm_, p_WLipNow, n_W, tilt.back());
     if (!q) return std::nullopt;
     tilt.push_back(*q);
   }

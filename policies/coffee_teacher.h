@@ -3,14 +3,15 @@
 // is compared with. For a chamber opening p_WOpening it plans, with inverse kinematics on core's
 // DH model (policies/teacher_policy.h's racketInverseKinematics on the spoon's lip), three
 // postures — the start (given), "above" (scoop upright, lip pour_height_m above the opening) and
-// "pour" (the same lip point, the scoop's floor normal turned by tilt_rad towards the lip side) —
+// "pour" (the lip pour_drop_m lower, the scoop's floor normal turned by tilt_rad towards the lip
+// side) —
 // and joins them: start -> above by a minimum-jerk (quintic, rest-to-rest) joint segment over phase
 // [0, approach_end]; above -> pour over [approach_end, tilt_end] as a minimum-jerk tilt angle
 // through tilt_knots IK postures at evenly spaced angles, joined linearly in joint space (so the
-// lip stays over the opening while the scoop turns, as a person pours); then it holds the pour
-// posture until phase 1. A person does not repeat a movement exactly: each plan draws its aim point (isotropic
-// sd aim_sd_m in the table plane), its height (sd height_sd_m) and its tilt (sd tilt_sd_rad) from
-// a seeded rng.
+// lip stays over the opening while the scoop turns, as a person pours, and descends once the
+// scoop has turned past horizontal); then it holds the pour posture until phase 1. A person does
+// not repeat a movement exactly: each plan draws its aim point (isotropic sd aim_sd_m in the table
+// plane), its height (sd height_sd_m) and its tilt (sd tilt_sd_rad) from a seeded rng.
 //
 // Frames and units: SI; world W of models/README.md; the spoon frame S is DH frame 7 (z along the
 // handle, x the scoop's floor normal, lip on the +y wall: sim/coffee_world.h).
@@ -30,10 +31,13 @@ struct CoffeeTeacherConfig {
   double duration_s = 3.0;     // the primitive, start to the end of the hold
   double approach_end = 0.5;   // phase at which the scoop is upright above the opening
   double tilt_end = 0.8;       // phase at which the pour posture is reached
-  double pour_height_m = 0.04; // lip above the chamber's opening
+  double pour_height_m = 0.04; // lip above the chamber's opening, scoop upright
+  // How far the lip descends while the scoop turns past horizontal (then the bowl is above the
+  // lip and clear of the rim): the beans fall a shorter way and scatter less.
+  double pour_drop_m = 0.02;
   // The lip is held this far short of the opening's centre, against the pouring direction,
   // because beans leave the lip with some speed in that direction.
-  double lip_back_m = 0.022;
+  double lip_back_m = 0.015;
   double tilt_rad = 2.3;       // scoop floor normal turned from vertical
   double aim_sd_m = 0.003;
   double height_sd_m = 0.005;

@@ -32,8 +32,9 @@ TEST(CoffeeTeacherTest, PosturesPutTheLipOverTheOpening) {
   EXPECT_GT(Xa.linear().col(0).z(), 0.99);
   EXPECT_NEAR(Xa.translation().z(), kOpening.z() + c.pour_height_m, 1e-3);
   EXPECT_NEAR((Xa.translation() - kOpening).head<2>().norm(), c.lip_back_m, 1e-3);
-  // Pour: the same lip point, floor normal turned by tilt_rad (normal tolerance 2e-3).
-  EXPECT_LT((Xp.translation() - Xa.translation()).norm(), 1e-3);
+  // Pour: the lip pour_drop_m lower, floor normal turned by tilt_rad (normal tolerance 2e-3).
+  EXPECT_LT((Xp.translation() - Xa.translation() + c.pour_drop_m * Eigen::Vector3d::UnitZ()).norm(),
+            1e-3);
   EXPECT_NEAR(std::acos(Xp.linear().col(0).z()), c.tilt_rad, 5e-3);
 }
 
