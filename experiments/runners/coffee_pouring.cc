@@ -12,11 +12,11 @@
 // cameras report the tracking ball (geometric vision: the ball projected into the scene's four
 // cameras with pixel noise, consensus over `frames` frames at 60 Hz, averaged; plus isotropic
 // noise `report_noise_m` on the reported position); the arm starts at the teacher's start posture
-// plus noise `start_sd_rad` per joint. `policy: promp` conditions the ProMP on the start joints
-// (joint space, phase 0) and then (Algorithm 3) on the reported opening, twice: the scoop's aim
-// points — the points the teacher holds above the chamber's centre — at the phase where the
-// teacher holds the scoop upright above it and at the phase the pour posture is reached; the
-// mean trajectory goes to the 500 Hz controller.
+// plus noise `start_sd_rad` per joint (the teacher's demonstrations start likewise). `policy:
+// promp` conditions the ProMP (Algorithm 3) on the reported opening, twice — the scoop's aim
+// points, the points the teacher holds above the chamber's centre, at the phase where the teacher
+// holds the scoop upright above it and at the phase the pour posture is reached — and then in
+// joint space on the start joints (phase 0); the mean trajectory goes to the 500 Hz controller.
 // `policy: teacher` is the baseline: the teacher's own plan for the reported position.
 //
 // Metrics: success (every bean in the chamber `settle_s` after the primitive ends) on T1..Tn
@@ -24,8 +24,9 @@
 // which the thesis also tried); dangerous (an arm or spoon geom touched the table, grinder or
 // machine); the beans' fraction in the chamber; the reported position's error; no_plan (the
 // cameras found no ball, or the teacher no IK solution); unstable (MuJoCo reported a diverging
-// step and reset the state: such a trial fails, as no bean is left in the chamber). NaN where a
-// trial is not in the set.
+// step and reset the state: such a trial fails, as no bean is left in the chamber); simulated_s
+// (the trial's simulated time, for speed: experiments/bench/coffee_bench.cc). NaN where a trial is
+// not in the set.
 #include <Eigen/Cholesky>
 #include <cmath>
 #include <fstream>
@@ -94,6 +95,10 @@ CoffeeConfig readConfig(const Params& p) {
   c.teacher.aim_sd_m = t.number("aim_sd_m", c.teacher.aim_sd_m, 0.0, 0.1);
   c.teacher.height_sd_m = t.number("height_sd_m", c.teacher.height_sd_m, 0.0, 0.1);
   c.teacher.tilt_sd_rad = t.number("tilt_sd_rad", c.teacher.tilt_sd_rad, 0.0, 0.5);
+  c.teacher.pour_height_m = t.number("pour_height_m", c.teacher.pour_height_m, 0.0, 0.3);
+  c.teacher.lip_back_m = t.number("lip_back_m", c.teacher.lip_back_m, -0.05, 0.05);
+  c.teacher.pour_drop_m = t.number("pour_drop_m", c.teacher.pour_drop_m, 0.0, 0.1);
+  c.teacher.tilt_rad = t.number("tilt_rad", c.teacher.tilt_rad, 0.5, 3.0);
   c.pattern_seed = static_cast<std::uint64_t>(p.integer("pattern_seed", 1, 0));
   c.demo_seed = static_cast<std::uint64_t>(p.integer("demo_seed", 1, 0));
   c.placement_sd_m = p.number("placement_sd_m", c.placement_sd_m, 0.0, 0.05);
@@ -200,7 +205,8 @@ class CoffeePouring final : public Experiment {
     return {{"training_success", K::kRate},      {"validation_success", K::kRate},
             {"other_training_success", K::kRate}, {"dangerous", K::kRate},
             {"beans_in_chamber", K::kMean},       {"report_error_mm", K::kMean},
-            {"no_plan", K::kRate},                {"unstable", K::kRate}};
+            {"no_plan", K::kRate},                {"unstable", K::kRate},
+            {"simulated_s", K::kMean}};
   }
 
   void setOutputDirectory(const std::string& dir) override { out_dir_ = dir; }
@@ -235,6 +241,9 @@ class CoffeePouring final : public Experiment {
  private:
   void learn();
   void writePattern() const;
+  // Where the arm is when a pour starts, demonstrated or executed: near the teacher's start
+  // posture (sd start_sd_rad per joint), as an arm moved there by hand or by the last primitive.
+  sim::ArmVector startJoints(std::mt19937_64& rng) const;
   std::optional<Plan> planProMP(const Eigen::Vector3d& opening_W, const sim::ArmVector& q_start) const;
 
   CoffeeConfig c_;
@@ -245,6 +254,13 @@ class CoffeePouring final : public Experiment {
   std::optional<ProMP> promp_;
   double demos_used_ = 0.0;
 };
+
+sim::ArmVector CoffeePouring::startJoints(std::mt19937_64& rng) const {
+  std::normal_distribution<double> n01(0.0, 1.0);
+  sim::ArmVector q = teacher_->startJoints();
+  for (int j = 0; j < sim::kArmDofs; ++j) q[j] += c_.start_sd_rad * n01(rng);
+  return q;
+}
 
 void CoffeePouring::writePattern() const {
   std::ofstream f(out_dir_ + "/pattern.csv");
@@ -263,7 +279,7 @@ void CoffeePouring::learn() {
   for (int k = 0; k < c_.demos; ++k) {
     // Demonstration k depends on (demo_seed, k) only: cells with more demos extend the same set.
     std::mt19937_64 rng = makeRng(c_.demo_seed, {0xDE70, static_cast<std::uint64_t>(k)});
-    const auto pour = teacher_->plan(positions_.col(k) + opening_offset_, teacher_->startJoints(), rng);
+    const auto pour = teacher_->plan(positions_.col(k) + opening_offset_, startJoints(rng), rng);
     if (!pour) continue;
     Demonstration d;
     d.t_s.resize(samples);
@@ -283,26 +299,34 @@ std::optional<Plan> CoffeePouring::planProMP(const Eigen::Vector3d& opening_W,
                                              const sim::ArmVector& q_start) const {
   if (!promp_) return std::nullopt;
   const double T = c_.teacher.duration_s;
-  ProMP adapted = promp_->conditionedJoint(0.0, Derivative::kPosition, T, q_start);
-  // Two task points of the scoop (frame 7) that the teacher holds over the opening's centre at
-  // pour_height_m: while upright (phase approach_end) the lip moved lip_back_m along the lip
-  // wall's outward normal (+y); in the pour posture (phase tilt_end, tilted by tilt_rad about z)
-  // the lip moved lip_back_m along the same world direction, (sin, cos, 0) of the mean tilt in
-  // frame 7. Algorithm 3 conditions on each in turn.
+  ProMP adapted = *promp_;
+  // Two task points of the scoop (frame 7) that the teacher holds over the opening's centre:
+  // while upright (phase approach_end, pour_height_m above the opening) the lip moved lip_back_m
+  // along the lip wall's outward normal (+y); in the pour posture (phase tilt_end, tilted by
+  // tilt_rad about z, pour_drop_m lower) the lip moved lip_back_m along the same world direction,
+  // (sin, cos, 0) of the mean tilt in frame 7. Algorithm 3 conditions on each in turn.
   const policies::CoffeeTeacherConfig& t = c_.teacher;
-  const Eigen::Vector3d target = opening_W + Eigen::Vector3d(0.0, 0.0, t.pour_height_m);
   const double var = c_.target_sd_m * c_.target_sd_m + c_.report_noise_m * c_.report_noise_m;
-  const std::pair<double, Eigen::Vector3d> points[] = {
-      {t.approach_end, Eigen::Vector3d(0.0, t.lip_back_m, 0.0)},
-      {t.tilt_end, t.lip_back_m * Eigen::Vector3d(std::sin(t.tilt_rad), std::cos(t.tilt_rad), 0.0)}};
+  struct AimPoint {
+    double z;
+    Eigen::Vector3d offset_7;
+    double height_m;
+  };
+  const AimPoint points[] = {
+      {t.approach_end, Eigen::Vector3d(0.0, t.lip_back_m, 0.0), t.pour_height_m},
+      {t.tilt_end, t.lip_back_m * Eigen::Vector3d(std::sin(t.tilt_rad), std::cos(t.tilt_rad), 0.0),
+       t.pour_height_m - t.pour_drop_m}};
   TaskSpaceWorkspace ws;
-  for (const auto& [z, offset_7] : points) {
+  for (const AimPoint& point : points) {
     WamKinematicsConfig kin = policies::coffeeTeacherArm(lip_in_flange_).kinematics;
-    kin.X_7T.translation() += offset_7;
-    conditionTaskSpace(adapted, WamKinematics(kin), z, target, var * Eigen::Matrix3d::Identity(),
-                       ws, adapted);
+    kin.X_7T.translation() += point.offset_7;
+    conditionTaskSpace(adapted, WamKinematics(kin), point.z,
+                       opening_W + Eigen::Vector3d(0.0, 0.0, point.height_m),
+                       var * Eigen::Matrix3d::Identity(), ws, adapted);
   }
-  return planFromProMP(adapted, T, 0.002);
+  // Last, as the thesis orders it (section 2.4.3, Algorithm 5): the adapted pour starts at the
+  // current joints.
+  return planFromProMP(adapted.conditionedJoint(0.0, Derivative::kPosition, T, q_start), T, 0.002);
 }
 
 TrialRecord CoffeePouring::runTrial(std::int64_t trial, std::mt19937_64& rng) const {
@@ -310,8 +334,7 @@ TrialRecord CoffeePouring::runTrial(std::int64_t trial, std::mt19937_64& rng) co
   std::normal_distribution<double> n01(0.0, 1.0);
   const Eigen::Vector3d machine_W =
       positions_.col(p) + c_.placement_sd_m * Eigen::Vector3d(n01(rng), n01(rng), 0.0);
-  sim::ArmVector q_start = teacher_->startJoints();
-  for (int j = 0; j < sim::kArmDofs; ++j) q_start[j] += c_.start_sd_rad * n01(rng);
+  const sim::ArmVector q_start = startJoints(rng);
 
   sim::CoffeeWorld world;
   world.reset(q_start, machine_W, kGrinder_W, rng);
@@ -354,7 +377,8 @@ TrialRecord CoffeePouring::runTrial(std::int64_t trial, std::mt19937_64& rng) co
           plan ? static_cast<double>(world.beansInChamber()) / world.numBeans() : 0.0,
           report_error_mm,
           plan ? 0.0 : 1.0,
-          world.warningCount() > 0 ? 1.0 : 0.0};
+          world.warningCount() > 0 ? 1.0 : 0.0,
+          world.time()};
 }
 
 TTLAB_REGISTER_EXPERIMENT("coffee_pouring",

@@ -25,28 +25,26 @@ RunSummary runTable22(const std::string& out_dir, const std::vector<std::string>
   return runExperimentConfig(options);
 }
 
-const ResultRow& rowWith(const RunSummary& s, const std::string& column, double value) {
-  for (const ResultRow& row : s.rows) {
-    if (testing::columnNumber(row, column) == value) return row;
-  }
-  throw std::runtime_error("no row with " + column);
-}
-
-// One demonstration generalizes poorly; six cover the area far better. Each rate is over the 10
-// validation positions (one placement each), so an interval spans about +-0.3: the margin below
-// is that wide. Least squares (lsm) here: in this simulation MAP's block-diagonal prior (N0 = 2KD
-// + 2 pseudo-observations) outweighs ten demonstrations and drops the joint correlations that keep
-// the scoop level, and MAP does worse than lsm (the thesis found MAP at least as good), so the
-// thesis's MAP >= LSM claim is not asserted: see configs/table_2_2.yaml's results.
-TEST(CoffeePouring, OneDemonstrationGeneralizesPoorlySixCoverTheArea) {
+// The thesis's shape (table 2.2): one demonstration generalizes poorly; five cover the area; MAP
+// is at least as good as least squares. Each rate is over the 10 validation positions (one
+// placement each), so a rate's 95% interval spans about +-0.3; the bounds leave two failures of
+// ten for "covers" and compare MAP with least squares with no margin, as the thesis claims.
+TEST(CoffeePouring, OneDemonstrationGeneralizesPoorlyFiveCoverTheAreaMapAtLeastLsm) {
   testing::TempDir dir;
   const RunSummary s =
-      runTable22(dir.str(), {"trials=20", "sweep={demos: [1, 6]}", "params.learning=lsm"}, 2);
-  const ResultRow& one = rowWith(s, "demos", 1);
-  const ResultRow& six = rowWith(s, "demos", 6);
-  EXPECT_LE(testing::columnNumber(one, "validation_success"), 0.2);
-  EXPECT_GE(testing::columnNumber(six, "validation_success"),
-            testing::columnNumber(one, "validation_success") + 0.3);
+      runTable22(dir.str(), {"trials=20", "sweep={demos: [1, 5], learning: [map, lsm]}"}, 2);
+  auto validation = [&](double demos, const std::string& learning) {
+    for (const ResultRow& row : s.rows) {
+      if (testing::columnNumber(row, "demos") == demos &&
+          testing::columnText(row, "learning") == learning) {
+        return testing::columnNumber(row, "validation_success");
+      }
+    }
+    throw std::runtime_error("no row for demos " + std::to_string(demos) + ", " + learning);
+  };
+  EXPECT_LE(validation(1, "map"), 0.2);
+  EXPECT_GE(validation(5, "map"), 0.8);
+  EXPECT_GE(validation(5, "map"), validation(5, "lsm"));
 }
 
 TEST(CoffeePouring, SameSeedSameResults) {

@@ -8,7 +8,7 @@
 # `--set params.policy=teacher --set 'sweep={demos: [10]}'`.
 #
 # Seeds: development seed 11 (every free choice — the teacher's shape and variability, the target
-# sd, the basis — was made on it), reporting seed 29 (`seed:`).
+# sd, the basis, the order of the conditionings — was made on it), reporting seed 29 (`seed:`).
 # Size: 40 cells x 40 trials, about 0.7 s of CPU per trial on an idle core: ~10 min on 2 cores.
 experiment: coffee_pouring
 description: "Pouring success at trained and new machine positions vs demonstrations (thesis table 2.2)"
@@ -26,7 +26,11 @@ params:
   # pour (approach, tilt, hold) with a 0.24 rad worst joint error, and a single-demonstration
   # ProMP then missed even its own training position; 12 RBFs + a line fit it within 0.06 rad.
   basis: {num_rbf: 12, rbf_width: 0.05, poly_degree: 1}
-  teacher: {aim_sd_m: 0.003, height_sd_m: 0.005, tilt_sd_rad: 0.05}
+  # The teacher's pour, chosen on the development seed by its own success (200 pours at the 20
+  # positions): lip 4 cm above the opening while upright, 1.5 cm short of its centre, 2 cm lower
+  # once the scoop has turned past horizontal, tilted 2.3 rad.
+  teacher: {pour_height_m: 0.04, lip_back_m: 0.015, pour_drop_m: 0.02, tilt_rad: 2.3,
+            aim_sd_m: 0.003, height_sd_m: 0.005, tilt_sd_rad: 0.05}
   placement_sd_m: 0.005
   start_sd_rad: 0.02
   target_sd_m: 0.003
