@@ -230,6 +230,9 @@ add_dependencies(ttlab ${ttlab_modules})
 
 # One benchmark binary per area: experiments/bench/<area>_bench.cc -> build/bin/<area>_bench, each
 # linking only what it includes.
+# Runners register themselves at static initialisation: a bench that runs one links them whole.
+set(ttlab_bench_links_coffee_bench "$<LINK_LIBRARY:WHOLE_ARCHIVE,ttlab_runners>" ttlab_lab
+    ttlab_harness)
 set(ttlab_bench_links_forecast_bench ttlab_nn)
 set(ttlab_bench_links_policy_bench ttlab_lab ttlab_nn)
 set(ttlab_bench_links_promp_bench ttlab_lab)
@@ -244,6 +247,8 @@ foreach(src ${bench_srcs})
   endif()
   add_executable(${bench} ${src})
   target_link_libraries(${bench} PRIVATE ${ttlab_bench_links_${bench}} benchmark::benchmark)
+  # For a bench that times a config of configs/ as the harness runs it.
+  target_compile_definitions(${bench} PRIVATE TTLAB_BENCH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 endforeach()
 
 # Tests mirror the source tree: one GoogleTest binary per target, from the tests/ folder that
