@@ -35,7 +35,7 @@ CoffeeWorld::CoffeeWorld(const CoffeeWorldConfig& config) {
   constexpr const char* kWhere = "CoffeeWorld";
   TTLAB_CHECK(config.timestep_s > 0.0 && config.timestep_s <= 0.002, kWhere, "timestep_s is ",
               config.timestep_s, ", expected in (0, 0.002] (the beans' contacts)");
-  const std::string path = config.models_dir + "/coffee.xml";
+  const std::string path = config.models_dir + "/" + config.scene_file;
   char error[1024] = "";
   model_ = mj_loadXML(path.c_str(), nullptr, error, sizeof(error));
   if (!model_) throw std::runtime_error("CoffeeWorld: cannot load " + path + ": " + error);
@@ -78,6 +78,11 @@ CoffeeWorld::CoffeeWorld(const CoffeeWorldConfig& config) {
     bean_qpos_.push_back(model_->jnt_qposadr[joint]);
     bean_dof_.push_back(model_->jnt_dofadr[joint]);
     bean_geom_.push_back(id(mjOBJ_GEOM, name + "_geom"));
+  }
+  std::vector<int> bean_bodies;
+  for (int i = 0; i < numBeans(); ++i) bean_bodies.push_back(id(mjOBJ_BODY, "bean" + std::to_string(i)));
+  if (mj_name2id(model_, mjOBJ_BODY, "grounds0") >= 0) {
+    grinder_ = std::make_unique<CoffeeGrinder>(model_, bean_bodies, config.grinder);
   }
   TTLAB_CHECK(!bean_qpos_.empty(), kWhere, "no bodies bean0, bean1, ... in ", path);
   TTLAB_CHECK(numBeans() <= static_cast<int>(kBeanGridZ.size() * kBeanGridY.size()), kWhere,
@@ -148,10 +153,14 @@ void CoffeeWorld::reset(const ArmVector& q_rad, const Eigen::Vector3d& p_WMachin
     data_->qpos[bean_qpos_[i] + 5] = q_WS.y();
     data_->qpos[bean_qpos_[i] + 6] = q_WS.z();
   }
+  if (grinder_) grinder_->reset(data_);
   mj_forward(model_, data_);
 }
 
-void CoffeeWorld::step() { mj_step(model_, data_); }
+void CoffeeWorld::step() {
+  if (grinder_) grinder_->beforeStep(data_);
+  mj_step(model_, data_);
+}
 
 ArmVector CoffeeWorld::armQ() const {
   ArmVector q;
@@ -175,6 +184,10 @@ Eigen::Vector3d CoffeeWorld::lipPosition() const {
 
 Eigen::Vector3d CoffeeWorld::lipInFlange() const {
   return Eigen::Map<const Eigen::Vector3d>(model_->site_pos + 3 * lip_site_);
+}
+
+Eigen::Vector3d CoffeeWorld::bowlInFlange() const {
+  return Eigen::Map<const Eigen::Vector3d>(model_->site_pos + 3 * bowl_site_);
 }
 
 Eigen::Isometry3d CoffeeWorld::basePose() const {
@@ -208,8 +221,9 @@ double CoffeeWorld::chamberFloorHeight() const {
   return machineOrigin().z() + model_->geom_pos[3 * g + 2] + model_->geom_size[3 * g + 2];
 }
 
-BeanPlace CoffeeWorld::beanPlace(int i) const {
-  const Eigen::Vector3d p = beanPosition(i);
+BeanPlace CoffeeWorld::beanPlace(int i) const { return placeOf(beanPosition(i)); }
+
+BeanPlace CoffeeWorld::placeOf(const Eigen::Vector3d& p) const {
   const Eigen::Vector3d axis = chamberOpening();
   const double r = (p - axis).head<2>().norm();
   if (r < chamber_inner_radius_m_ && p.z() > chamberFloorHeight() && p.z() < axis.z()) {

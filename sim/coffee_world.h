@@ -1,6 +1,8 @@
 // The simulated coffee task (thesis section 2.4.2): models/coffee.xml in MuJoCo 2.2.2 — one WAM
 // with a spoon welded at its flange, a table, a grinder, the AeroPress "coffee machine" with its
-// tracking ball, and beans as free rigid bodies whose contacts MuJoCo resolves.
+// tracking ball, and beans as free rigid bodies whose contacts MuJoCo resolves. With
+// scene_file = "coffee_task.xml" (the whole task, fig. 2.8) the grinder's hopper is open and the
+// world runs sim/coffee_grinder.h's mechanism before every step (grinder()).
 //
 // Frames and units: SI; world frame W of models/README.md (z up). The arm's base is DH frame 0 at
 // (0, -1.92, 1.25) facing +y; the table top is the plane z = 0.75 m. The spoon frame S equals the
@@ -17,17 +19,23 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <memory>
 #include <random>
 #include <string>
 #include <vector>
 
+#include "sim/coffee_grinder.h"
 #include "sim/world.h"
 
 namespace ttlab::sim {
 
 struct CoffeeWorldConfig {
   std::string models_dir = defaultModelsDir();  // holds coffee.xml and its includes
+  // The scene in models_dir: coffee.xml (table 2.2) or coffee_task.xml (the whole task, with the
+  // grinder's mechanism: a scene with bodies grounds0, grounds1, ... gets one).
+  std::string scene_file = "coffee.xml";
   double timestep_s = 0.001;
+  CoffeeGrinderConfig grinder;
 };
 
 // Where a bean is at the end of a trial.
@@ -63,6 +71,7 @@ class CoffeeWorld {
   Eigen::Vector3d lipPosition() const;
   // X_7S's translation of the lip: the task point of core's WamKinematics (X_7T).
   Eigen::Vector3d lipInFlange() const;
+  Eigen::Vector3d bowlInFlange() const;  // the scoop's centre just above its floor, frame 7
   Eigen::Isometry3d basePose() const;
   Eigen::Vector3d beanPosition(int i) const;
   Eigen::Vector3d machineBallPosition() const;  // tracking ball centre (what the cameras see)
@@ -74,6 +83,11 @@ class CoffeeWorld {
   double chamberFloorHeight() const;       // W z of the chamber floor's top face
 
   BeanPlace beanPlace(int i) const;
+  // Where a small body centred at p_W is, by the same geometry as beanPlace.
+  BeanPlace placeOf(const Eigen::Vector3d& p_W) const;
+  // The grinder's mechanism (coffee_task.xml); nullptr for a scene without grounds.
+  CoffeeGrinder* grinder() { return grinder_.get(); }
+  const CoffeeGrinder* grinder() const { return grinder_.get(); }
   int beansInChamber() const;
   // True if an arm or spoon geom touches the table, the grinder, the machine or the floor
   // (contacts of the last step).
@@ -94,6 +108,7 @@ class CoffeeWorld {
   double chamber_inner_radius_m_ = 0.0;
   std::vector<int> bean_qpos_, bean_dof_, bean_geom_;
   std::vector<char> arm_geom_, obstacle_geom_;  // per geom: on the arm/spoon; static obstacle
+  std::unique_ptr<CoffeeGrinder> grinder_;
 };
 
 }  // namespace ttlab::sim
