@@ -39,13 +39,10 @@
 #include "core/random.h"
 #include "core/sampling/lloyd.h"
 #include "experiments/harness/experiment.h"
+#include "experiments/lab/coffee_vision.h"
 #include "policies/coffee_teacher.h"
 #include "sim/arm_controller.h"
-#include "sim/camera_rig.h"
 #include "sim/coffee_world.h"
-#include "vision/consensus.h"
-#include "vision/detection_sim.h"
-#include "vision/rig_yaml.h"
 
 namespace ttlab::experiments {
 namespace {
@@ -59,7 +56,6 @@ constexpr double kVisionRate_hz = 60.0;    // the thesis's vision rate (section 
 constexpr double kSampleRate_hz = 100.0;   // demonstrations
 
 enum class CoffeePolicy { kProMP, kTeacher };
-enum class CoffeeVision { kGeometric, kTruth };
 
 struct CoffeeConfig {
   CoffeePolicy policy = CoffeePolicy::kProMP;
@@ -73,10 +69,7 @@ struct CoffeeConfig {
   double start_sd_rad = 0.02;
   double target_sd_m = 0.003;  // Sigma_x of Algorithm 3 (plus the reported noise's variance)
   double settle_s = 1.0;
-  CoffeeVision vision = CoffeeVision::kGeometric;
-  double pixel_noise_px = 1.3;
-  int frames = 30;
-  double report_noise_m = 0.0;
+  CoffeeVisionConfig vision;  // the machine's ball as the cameras report it
 };
 
 CoffeeConfig readConfig(const Params& p) {
@@ -101,11 +94,12 @@ CoffeeConfig readConfig(const Params& p) {
   c.target_sd_m = p.number("target_sd_m", c.target_sd_m, 1e-4, 0.1);
   c.settle_s = p.number("settle_s", c.settle_s, 0.0, 10.0);
   const Params v = p.section("vision");
-  c.vision = v.choice("mode", {"geometric", "truth"}, "geometric") == "truth" ? CoffeeVision::kTruth
-                                                                            : CoffeeVision::kGeometric;
-  c.pixel_noise_px = v.number("pixel_noise_px", c.pixel_noise_px, 0.0, 50.0);
-  c.frames = static_cast<int>(v.integer("frames", c.frames, 1, 1000));
-  c.report_noise_m = v.number("report_noise_m", c.report_noise_m, 0.0, 0.2);
+  c.vision.mode = v.choice("mode", {"geometric", "truth"}, "geometric") == "truth"
+                      ? CoffeeVision::kTruth
+                      : CoffeeVision::kGeometric;
+  c.vision.pixel_noise_px = v.number("pixel_noise_px", c.vision.pixel_noise_px, 0.0, 50.0);
+  c.vision.frames = static_cast<int>(v.integer("frames", c.vision.frames, 1, 1000));
+  c.vision.report_noise_m = v.number("report_noise_m", c.vision.report_noise_m, 0.0, 0.2);
   return c;
 }
 
@@ -127,38 +121,6 @@ Eigen::Matrix3Xd pattern(std::uint64_t seed) {
     out.col(kPositions + k) = corner + Eigen::Vector3d(v(0, k), v(1, k), 0.0);
   }
   return out;
-}
-
-// What the cameras report of the machine's ball: the mean consensus point of `frames` frames.
-std::optional<Eigen::Vector3d> observeBall(const CoffeeConfig& c, const sim::CoffeeWorld& world,
-                                           std::mt19937_64& rng) {
-  const Eigen::Vector3d truth = world.machineBallPosition();
-  std::normal_distribution<double> n01(0.0, 1.0);
-  const Eigen::Vector3d report_noise(n01(rng), n01(rng), n01(rng));
-  if (c.vision == CoffeeVision::kTruth) return truth + c.report_noise_m * report_noise;
-  vision::CameraRig rig;
-  for (const sim::CameraModel& cam :
-       sim::camerasFromModel(*world.model(), *world.data(), 640, 480)) {
-    rig.cameras.push_back(vision::cameraFromProjection(cam.name, sim::projectionMatrix(cam),
-                                                       cam.width_px, cam.height_px));
-  }
-  const vision::ConsensusModel model(rig);
-  vision::ConsensusWorkspace workspace;
-  vision::ConsensusResult result;
-  vision::SimulatedDetections detections;
-  const vision::DetectionSimOptions options{c.pixel_noise_px, 0.0};
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  int found = 0;
-  for (int f = 0; f < c.frames; ++f) {
-    vision::simulateDetections(rig, truth, options, rng, &detections);
-    vision::consensusTriangulate(model, detections.observations, vision::ConsensusOptions{},
-                                 &workspace, &result);
-    if (!result.found) continue;
-    sum += result.p_W;
-    ++found;
-  }
-  if (found == 0) return std::nullopt;
-  return Eigen::Vector3d(sum / found + c.report_noise_m * report_noise);
 }
 
 // A joint trajectory sampled at the controller's 500 Hz, for `duration_s`.
@@ -291,7 +253,7 @@ std::optional<Plan> CoffeePouring::planProMP(const Eigen::Vector3d& opening_W,
   // frame 7. Algorithm 3 conditions on each in turn.
   const policies::CoffeeTeacherConfig& t = c_.teacher;
   const Eigen::Vector3d target = opening_W + Eigen::Vector3d(0.0, 0.0, t.pour_height_m);
-  const double var = c_.target_sd_m * c_.target_sd_m + c_.report_noise_m * c_.report_noise_m;
+  const double var = c_.target_sd_m * c_.target_sd_m + c_.vision.report_noise_m * c_.vision.report_noise_m;
   const std::pair<double, Eigen::Vector3d> points[] = {
       {t.approach_end, Eigen::Vector3d(0.0, t.lip_back_m, 0.0)},
       {t.tilt_end, t.lip_back_m * Eigen::Vector3d(std::sin(t.tilt_rad), std::cos(t.tilt_rad), 0.0)}};
@@ -315,7 +277,7 @@ TrialRecord CoffeePouring::runTrial(std::int64_t trial, std::mt19937_64& rng) co
 
   sim::CoffeeWorld world;
   world.reset(q_start, machine_W, kGrinder_W, rng);
-  const auto ball = observeBall(c_, world, rng);
+  const auto ball = observeMachineBall(c_.vision, world, rng);
   std::optional<Plan> plan;
   double report_error_mm = std::numeric_limits<double>::quiet_NaN();
   if (ball) {
