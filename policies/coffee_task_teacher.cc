@@ -198,8 +198,9 @@ std::optional<CoffeePour> CoffeeTaskTeacher::planGroundsPour(const Eigen::Vector
 std::optional<CoffeeTaskDemo> CoffeeTaskTeacher::demonstrate(const Eigen::Vector3d& p_WHopperTop,
                                                              const Eigen::Vector3d& p_WSpoutExit,
                                                              const Eigen::Vector3d& p_WOpening,
+                                                             const RobotJoints& q_start,
                                                              std::mt19937_64& rng) const {
-  const auto beans = beans_.plan(p_WHopperTop, startJoints(), rng);
+  const auto beans = beans_.plan(p_WHopperTop, q_start, rng);
   if (!beans) return std::nullopt;
   const auto place = planPlace(p_WSpoutExit, beans->pour(), &rng);
   if (!place) return std::nullopt;

@@ -129,11 +129,12 @@ class CoffeeTaskTeacher {
   // rng nullptr: the noise-free plan.
   std::optional<CoffeePour> planGroundsPour(const Eigen::Vector3d& p_WOpening,
                                             const RobotJoints& q_start, std::mt19937_64* rng) const;
-  // The three primitives in sequence from startJoints(); nullopt if one has no plan.
+  // The three primitives in sequence from q_start (near startJoints()); nullopt if one has no
+  // plan.
   std::optional<CoffeeTaskDemo> demonstrate(const Eigen::Vector3d& p_WHopperTop,
                                             const Eigen::Vector3d& p_WSpoutExit,
                                             const Eigen::Vector3d& p_WOpening,
-                                            std::mt19937_64& rng) const;
+                                            const RobotJoints& q_start, std::mt19937_64& rng) const;
 
  private:
   CoffeeTaskTeacherConfig config_;

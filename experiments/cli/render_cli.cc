@@ -10,11 +10,16 @@
 //                              VideoWriter, fourcc mp4v), played at output.video_fps
 //   cameras.xml                the cameras that were rendered (MJCF include, sim/camera_rig.h)
 //   rig.yaml                   their calibration: K, X_WC and the exact P (vision/rig_yaml.h)
-// Config keys (all checked strictly; see configs/render_demo.yaml):
-//   models_dir, timestep_s, seed, cameras, duration_s, frame_rate_hz, image{...}, ball{...},
-//   output{...}
-// The episode is sim/episode.h's: the gun serves robot a with a launch drawn from `seed`, both arms
-// hold their postures; an optional `ball` section replaces the launch state at t = 0.
+// Config keys (all checked strictly; see configs/render_demo.yaml, configs/render_coffee.yaml):
+//   episode, models_dir, timestep_s, seed, cameras, duration_s, frame_rate_hz, image{...},
+//   ball{...}, coffee_task{...}, output{...}
+// episode: table_tennis (default) is sim/episode.h's: the gun serves robot a with a launch drawn
+// from `seed`, both arms hold their postures; an optional `ball` section replaces the launch state
+// at t = 0. episode: coffee_task is one episode of the whole coffee task
+// (experiments/lab/coffee_task.h, models/coffee_task.xml) with the `coffee_task` section as its
+// params (the keys of configs/coffee_task.yaml's params), placements drawn from `seed`; it lasts
+// the task's own duration and shows the scene's cameras (models/cameras.xml), so `cameras` must
+// be 0 and `duration_s` and `ball` are refused.
 #include <CLI/CLI.hpp>
 #include <mujoco/mujoco.h>
 
@@ -42,7 +47,9 @@
 #include "experiments/cli/subcommand.h"
 #include "sim/camera_rig.h"
 #include "core/random.h"
+#include "sim/coffee_world.h"
 #include "sim/episode.h"
+#include "experiments/lab/coffee_task.h"
 #include "experiments/lab/media.h"
 #include "sim/renderer.h"
 #include "sim/world.h"
@@ -54,7 +61,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
+enum class RenderedEpisode { kTableTennis, kCoffeeTask };
+
 struct RenderJob {
+  RenderedEpisode episode = RenderedEpisode::kTableTennis;
+  std::optional<CoffeeTaskConfig> coffee;  // episode coffee_task
   std::string models_dir;
   double timestep_s = 0.001;
   std::uint64_t seed = 1;  // draws the gun's launch
@@ -79,11 +90,22 @@ RenderJob readJob(const std::string& config_path) {
   const ConfigValue root = loadYamlFile(config_path);
   const Params params(root, "");
   RenderJob job;
+  const bool coffee =
+      params.choice("episode", {"table_tennis", "coffee_task"}, "table_tennis") == "coffee_task";
   job.models_dir = params.path("models_dir", sim::defaultModelsDir());
   job.timestep_s = params.number("timestep_s", 0.001, 1e-5, 0.01);
   job.seed = static_cast<std::uint64_t>(params.integer("seed", 1, 0));
-  job.num_cameras = static_cast<int>(params.integer("cameras", 4, 0, 100));
-  job.duration_s = params.number("duration_s", 1.0, 0.0, 60.0);
+  job.num_cameras = static_cast<int>(params.integer("cameras", coffee ? 0 : 4, 0, 100));
+  if (coffee) {
+    job.episode = RenderedEpisode::kCoffeeTask;
+    if (job.num_cameras != 0) params.fail("cameras", "the coffee task shows the scene's cameras: 0");
+    if (params.has("duration_s")) params.fail("duration_s", "the coffee task lasts its own duration");
+    if (params.has("ball")) params.fail("ball", "only for episode: table_tennis");
+    job.coffee = readCoffeeTaskConfig(params.section("coffee_task"));
+  } else if (params.has("coffee_task")) {
+    params.fail("coffee_task", "only for episode: coffee_task");
+  }
+  job.duration_s = coffee ? 0.0 : params.number("duration_s", 1.0, 0.0, 60.0);
   job.frame_rate_hz = params.number("frame_rate_hz", 180.0, 1.0, 10000.0);
   const Params image = params.section("image");
   job.render.width_px = static_cast<int>(image.integer("width_px", 640, 16, 4096));
@@ -203,72 +225,121 @@ std::unique_ptr<sim::Episode> makeEpisode(const RenderJob& job) {
   return episode;
 }
 
-int renderEpisode(const std::string& config_path, const std::string& out_dir) {
-  const RenderJob job = readJob(config_path);
-  const std::unique_ptr<sim::Episode> episode_owner = makeEpisode(job);
-  sim::Episode& episode = *episode_owner;
-  sim::World& world = episode.world();
-  const mjModel* model = world.model();
-
-  fs::create_directories(fs::path(out_dir) / "png");
-  const std::unique_ptr<FrameRenderer> renderer_owner = media().makeRenderer(model, job.render);
-  FrameRenderer& renderer = *renderer_owner;
-  std::vector<sim::CameraModel> cameras = sim::camerasFromModel(
-      *model, *world.data(), job.render.width_px, job.render.height_px);
-  std::vector<sim::CameraModel> rendered;
-  for (int id : renderer.cameraIds()) rendered.push_back(cameras[id]);
-  writeRigFiles(rendered, out_dir);
-
-  Mosaic mosaic(renderer.numCameras(), job.render.width_px, job.render.height_px);
-  std::unique_ptr<VideoFile> video;
-  const std::string video_path = (fs::path(out_dir) / "episode.mp4").string();
-  if (job.video) {
-    try {
-      video = media().openVideo(video_path, job.video_fps, mosaic.size());
-    } catch (const std::runtime_error& e) {
-      throw std::runtime_error(std::string("ttlab render: ") + e.what());
+// Everything a rendered episode writes: the renderer of `model`'s cameras, the rig files, the
+// PNGs, the video and frames.csv (finish()).
+class FrameSink {
+ public:
+  FrameSink(const RenderJob& job, const mjModel* model, const mjData* data, std::string out_dir)
+      : job_(job), out_dir_(std::move(out_dir)) {
+    fs::create_directories(fs::path(out_dir_) / "png");
+    renderer_ = media().makeRenderer(model, job.render);
+    std::vector<sim::CameraModel> cameras =
+        sim::camerasFromModel(*model, *data, job.render.width_px, job.render.height_px);
+    std::vector<sim::CameraModel> rendered;
+    for (int id : renderer_->cameraIds()) rendered.push_back(cameras[id]);
+    writeRigFiles(rendered, out_dir_);
+    mosaic_ = std::make_unique<Mosaic>(renderer_->numCameras(), job.render.width_px,
+                                       job.render.height_px);
+    if (job.video) {
+      try {
+        video_ = media().openVideo((fs::path(out_dir_) / "episode.mp4").string(), job.video_fps,
+                                   mosaic_->size());
+      } catch (const std::runtime_error& e) {
+        throw std::runtime_error(std::string("ttlab render: ") + e.what());
+      }
     }
+    csv_ << "frame,t_s,shown_s,camera,png\n";
   }
 
-  // The episode's camera clock picks the steps that show a frame (sim/camera_clock.h): frame k
-  // is captured at t_k = k / rate and shows the state at the end of the step covering t_k.
-  std::ostringstream frames_csv;
-  frames_csv << "frame,t_s,shown_s,camera,png\n";
-  std::vector<sim::CameraImage> frames;
-  int num_frames = 0;
-  episode.setFrameCallback([&](const sim::CameraFrame& clock_frame, const sim::World&) {
+  // Frame `index`, captured at t_s, showing the state in `data`.
+  void capture(long index, double t_s, mjData* data) {
     // PNGs already written are whole; frames.csv, written at the end, is not written.
     if (stopRequested()) {
-      throw Interrupted("render: " + std::to_string(num_frames) +
-                        " frames rendered, their PNGs kept in " + out_dir +
+      throw Interrupted("render: " + std::to_string(num_frames_) +
+                        " frames rendered, their PNGs kept in " + out_dir_ +
                         "/png, frames.csv not written; rerun the command to render");
     }
-    renderer.render(world.data(), frames);
-    ++num_frames;
-    const bool png = job.png_every > 0 && clock_frame.index % job.png_every == 0;
-    for (const sim::CameraImage& camera_frame : frames) {
+    renderer_->render(data, frames_);
+    ++num_frames_;
+    const bool png = job_.png_every > 0 && index % job_.png_every == 0;
+    for (const sim::CameraImage& camera_frame : frames_) {
       std::string png_name;
       if (png) {
         char name[160];
         std::snprintf(name, sizeof(name), "png/%s_%05ld.png", camera_frame.camera_name.c_str(),
-                      clock_frame.index);
+                      index);
         png_name = name;
-        media().writePng((fs::path(out_dir) / png_name).string(), toBgr(camera_frame.image));
+        media().writePng((fs::path(out_dir_) / png_name).string(), toBgr(camera_frame.image));
       }
-      frames_csv << clock_frame.index << ',' << formatNumber(clock_frame.t_s) << ','
-                 << formatNumber(camera_frame.time_s) << ',' << csvEscape(camera_frame.camera_name)
-                 << ',' << png_name << '\n';
+      csv_ << index << ',' << formatNumber(t_s) << ',' << formatNumber(camera_frame.time_s) << ','
+           << csvEscape(camera_frame.camera_name) << ',' << png_name << '\n';
     }
-    if (video) video->write(mosaic.compose(frames));
+    if (video_) video_->write(mosaic_->compose(frames_));
+  }
+
+  void finish(int warnings, double simulated_s) {
+    video_.reset();  // finishes the file
+    writeFileAtomically((fs::path(out_dir_) / "frames.csv").string(), csv_.str());
+    if (warnings > 0) std::fprintf(stderr, "ttlab render: MuJoCo raised %d warnings\n", warnings);
+    std::printf("ttlab render: %d frames x %d cameras (%.3f s simulated) -> %s\n", num_frames_,
+                renderer_->numCameras(), simulated_s, out_dir_.c_str());
+  }
+
+ private:
+  const RenderJob& job_;
+  std::string out_dir_;
+  std::unique_ptr<FrameRenderer> renderer_;
+  std::unique_ptr<Mosaic> mosaic_;
+  std::unique_ptr<VideoFile> video_;
+  std::ostringstream csv_;
+  std::vector<sim::CameraImage> frames_;
+  int num_frames_ = 0;
+};
+
+void renderTableTennis(const RenderJob& job, const std::string& out_dir) {
+  const std::unique_ptr<sim::Episode> episode_owner = makeEpisode(job);
+  sim::Episode& episode = *episode_owner;
+  sim::World& world = episode.world();
+  FrameSink sink(job, world.model(), world.data(), out_dir);
+  // The episode's camera clock picks the steps that show a frame (sim/camera_clock.h): frame k
+  // is captured at t_k = k / rate and shows the state at the end of the step covering t_k.
+  episode.setFrameCallback([&](const sim::CameraFrame& clock_frame, const sim::World&) {
+    sink.capture(clock_frame.index, clock_frame.t_s, world.data());
   });
   episode.run();
-  video.reset();  // finishes the file
-  writeFileAtomically((fs::path(out_dir) / "frames.csv").string(), frames_csv.str());
-  if (world.warningCount() > 0) {
-    std::fprintf(stderr, "ttlab render: MuJoCo raised %d warnings\n", world.warningCount());
+  sink.finish(world.warningCount(), world.time());
+}
+
+// Frame k at t_k = k / rate, showing the state at the end of the first physics step whose end
+// reaches t_k (as the table tennis episode's camera clock does).
+void renderCoffeeTask(const RenderJob& job, const std::string& out_dir) {
+  const CoffeeTask task(*job.coffee);
+  sim::CoffeeWorldConfig world_config = task.worldConfig();
+  world_config.models_dir = job.models_dir;
+  world_config.timestep_s = job.timestep_s;
+  sim::CoffeeWorld world(world_config);
+  mj_forward(world.model(), world.data());  // the cameras' poses for the rig files
+  std::mt19937_64 rng = makeRng(job.seed, {});
+  FrameSink sink(job, world.model(), world.data(), out_dir);
+  long next = 0;
+  const auto due = [&] { return next / job.frame_rate_hz; };
+  const auto after_step = [&](const sim::CoffeeWorld&) {
+    while (world.time() + 1e-9 >= due()) {
+      sink.capture(next, due(), world.data());
+      ++next;
+    }
+  };
+  task.run(world, rng, after_step);
+  sink.finish(world.warningCount(), world.time());
+}
+
+int renderEpisode(const std::string& config_path, const std::string& out_dir) {
+  const RenderJob job = readJob(config_path);
+  if (job.episode == RenderedEpisode::kCoffeeTask) {
+    renderCoffeeTask(job, out_dir);
+  } else {
+    renderTableTennis(job, out_dir);
   }
-  std::printf("ttlab render: %d frames x %d cameras (%.3f s simulated) -> %s\n", num_frames,
-              renderer.numCameras(), world.time(), out_dir.c_str());
   return 0;
 }
 

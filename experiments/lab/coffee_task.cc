@@ -148,8 +148,13 @@ void CoffeeTask::learn() {
         c_.grinder_W + c_.demo_spread_m * Eigen::Vector3d(n01(rng), n01(rng), 0.0);
     const Eigen::Vector3d machine =
         c_.machine_W + c_.demo_spread_m * Eigen::Vector3d(n01(rng), n01(rng), 0.0);
+    // The demonstrator's arm rests a little differently each time, as the trials' does: without
+    // it the primitives have no variance at phase 0 and joint-space conditioning on a start a
+    // few hundredths of a radian off throws the weights far away.
+    policies::RobotJoints q_start = teacher_->startJoints();
+    for (int j = 0; j < sim::kArmDofs; ++j) q_start[j] += c_.start_sd_rad * n01(rng);
     const auto demo = teacher_->demonstrate(grinder + hopper_offset_, grinder + spout_offset_,
-                                            machine + opening_offset_, rng);
+                                            machine + opening_offset_, q_start, rng);
     if (!demo) continue;
     const Targets placed{grinder + hopper_offset_, grinder + spout_offset_, machine + opening_offset_};
     const policies::PrimitiveMotion* motions[] = {&demo->pour_beans, &demo->place,

@@ -6,7 +6,8 @@
 // Learning (policy promp): for each primitive a ProMP over the 7 joints is learned with Algorithm 1
 // (`learning`, least squares by default: see CoffeeTaskConfig) from `demos` teacher demonstrations
 // (policies/coffee_task_teacher.h), demonstration k with the grinder and the machine at their
-// nominal positions plus N(0, demo_spread_m^2) per table axis, drawn from (demo_seed, k) only.
+// nominal positions plus N(0, demo_spread_m^2) per table axis and the arm at the teacher's start
+// plus N(0, start_sd_rad^2) per joint, drawn from (demo_seed, k) only.
 // Execution: the grinder at grinder_W and the machine at machine_W, each plus N(0,
 // placement_sd_m^2) per table axis; the arm at the teacher's start plus N(0, start_sd_rad^2) per
 // joint. The machine's position comes from the cameras' report of its tracking ball

@@ -90,6 +90,51 @@ output: {png_every: 3, video: true, video_fps: 30}
   EXPECT_EQ(video_frames, 10);
 }
 
+// The whole coffee task (the teacher's own plans, so nothing is learned) at 5 frames per second:
+// frames 0 .. 60 over its 12 s (3 + 5 + 3 s of primitives and 1 s of settling), one video frame
+// each, from the scene's 4 cameras.
+TEST(RenderCliTest, RendersTheCoffeeTaskEpisode) {
+  TempDir dir;
+  writeText(dir / "render.yaml", R"(episode: coffee_task
+seed: 2
+cameras: 0
+frame_rate_hz: 5
+image: {width_px: 96, height_px: 64}
+output: {png_every: 20, video: true, video_fps: 5}
+coffee_task: {policy: teacher}
+)");
+  const testing::CommandResult result =
+      testing::runTtlab("render " + (dir / "render.yaml") + " --out " + (dir / "out"));
+  ASSERT_EQ(result.code, 0) << result.output;
+  EXPECT_THAT(result.output, ::testing::Not(::testing::HasSubstr("warning")));
+  std::istringstream csv(slurp(dir / "out/frames.csv"));
+  std::string line;
+  std::getline(csv, line);
+  int rows = 0;
+  while (std::getline(csv, line)) ++rows;
+  EXPECT_EQ(rows, 61 * 4);
+  EXPECT_FALSE(cv::imread(dir / "out/png/cam0_00060.png").empty());
+  cv::VideoCapture video(dir / "out/episode.mp4");
+  ASSERT_TRUE(video.isOpened());
+  int video_frames = 0;
+  cv::Mat picture;
+  while (video.read(picture)) ++video_frames;
+  EXPECT_EQ(video_frames, 61);
+}
+
+TEST(RenderCliTest, CoffeeTaskRefusesTableTennisKeys) {
+  TempDir dir;
+  writeText(dir / "render.yaml", "episode: coffee_task\nduration_s: 2\n");
+  testing::CommandResult result =
+      testing::runTtlab("render " + (dir / "render.yaml") + " --out " + (dir / "out"));
+  EXPECT_EQ(result.code, 2) << result.output;
+  EXPECT_THAT(result.output, ::testing::HasSubstr("duration_s"));
+  writeText(dir / "render.yaml", "episode: coffee_task\ncoffee_task: {policy: teacher, demo: 3}\n");
+  result = testing::runTtlab("render " + (dir / "render.yaml") + " --out " + (dir / "out"));
+  EXPECT_EQ(result.code, 2) << result.output;
+  EXPECT_THAT(result.output, ::testing::HasSubstr("coffee_task.demo"));
+}
+
 TEST(RenderCliTest, RigYamlCarriesTheExactProjectionMatrices) {
   TempDir dir;
   const testing::CommandResult result = testing::runTtlab("rig --cameras 8 --out " + dir.str());
