@@ -59,8 +59,9 @@ KnotPath::KnotPath(std::vector<Segment> segments, double duration_s)
   double t = 0.0;
   for (const Segment& s : segments_) {
     if (s.knots.size() < 2 || s.t0_s < t || !(s.t1_s > s.t0_s) || s.t1_s > duration_s) {
-      throw std::invalid_argument("KnotPath: segments must have >= 2 knots, be in time order, "
-                                  "not overlap and end by the duration");
+      throw std::invalid_argument(
+          "KnotPath: segments must have >= 2 knots, be in time order, "
+          "not overlap and end by the duration");
     }
     t = s.t1_s;
   }
@@ -113,11 +114,13 @@ CoffeeTaskTeacher::CoffeeTaskTeacher(const Eigen::Vector3d& lip_in_flange,
   TTLAB_CHECK(0.0 < c.untilt_end && c.untilt_end < c.clear_end && c.clear_end < c.approach_end &&
                   c.approach_end < c.arrive_end && c.arrive_end < c.leave_start &&
                   c.leave_start < c.leave_end && c.leave_end <= 1.0,
-              kWhere, "place phases must satisfy 0 < untilt_end < clear_end < approach_end < "
+              kWhere,
+              "place phases must satisfy 0 < untilt_end < clear_end < approach_end < "
               "arrive_end < leave_start < leave_end <= 1");
   TTLAB_CHECK(c.untilt_knots >= 1 && c.line_knots >= 1, kWhere, "knot counts must be >= 1");
-  TTLAB_CHECK(c.approach_from_W.head<2>().norm() > 1e-9 && c.aim_sd_m >= 0.0 && c.height_sd_m >= 0.0,
-              kWhere, "approach_from_W needs a horizontal part; sds must be >= 0");
+  TTLAB_CHECK(
+      c.approach_from_W.head<2>().norm() > 1e-9 && c.aim_sd_m >= 0.0 && c.height_sd_m >= 0.0,
+      kWhere, "approach_from_W needs a horizontal part; sds must be >= 0");
 }
 
 Eigen::Vector3d CoffeeTaskTeacher::underSpout(const Eigen::Vector3d& p_WSpoutExit) const {
@@ -137,7 +140,8 @@ std::optional<KnotPath> CoffeeTaskTeacher::planPlace(const Eigen::Vector3d& p_WS
   Eigen::Vector3d under = underSpout(p_WSpoutExit);
   if (rng) {
     std::normal_distribution<double> n01(0.0, 1.0);
-    under += Eigen::Vector3d(c.aim_sd_m * n01(*rng), c.aim_sd_m * n01(*rng), c.height_sd_m * n01(*rng));
+    under +=
+        Eigen::Vector3d(c.aim_sd_m * n01(*rng), c.aim_sd_m * n01(*rng), c.height_sd_m * n01(*rng));
   }
   const Eigen::Vector3d approach = approachPoint(under);
   // Upright again, turning about the lip (rising a little), so the scoop leaves the hopper's
@@ -151,9 +155,9 @@ std::optional<KnotPath> CoffeeTaskTeacher::planPlace(const Eigen::Vector3d& p_WS
   for (int k = 1; k <= c.untilt_knots; ++k) {
     const double f = static_cast<double>(k) / c.untilt_knots;
     const double angle = tilt * (1.0 - f);
-    const auto q = solve(beans_.arm(), lip_W + Eigen::Vector3d(0.0, 0.0, f * c.untilt_rise_m),
-                         std::cos(angle) * Eigen::Vector3d::UnitZ() + std::sin(angle) * side_W,
-                         untilt.back());
+    const auto q =
+        solve(beans_.arm(), lip_W + Eigen::Vector3d(0.0, 0.0, f * c.untilt_rise_m),
+              std::cos(angle) * Eigen::Vector3d::UnitZ() + std::sin(angle) * side_W, untilt.back());
     if (!q) return std::nullopt;
     untilt.push_back(*q);
   }
@@ -172,13 +176,12 @@ std::optional<KnotPath> CoffeeTaskTeacher::planPlace(const Eigen::Vector3d& p_WS
                        c.line_knots, out.back());
   if (!up) return std::nullopt;
   const double T = c.duration_s;
-  std::vector<KnotPath::Segment> segments{
-      {0.0, c.untilt_end * T, untilt},
-      {c.untilt_end * T, c.clear_end * T, *away},
-      {c.clear_end * T, c.approach_end * T, *down},
-      {c.approach_end * T, c.arrive_end * T, *in},
-      {c.leave_start * T, c.leave_end * T, out},
-      {c.leave_end * T, T, *up}};
+  std::vector<KnotPath::Segment> segments{{0.0, c.untilt_end * T, untilt},
+                                          {c.untilt_end * T, c.clear_end * T, *away},
+                                          {c.clear_end * T, c.approach_end * T, *down},
+                                          {c.approach_end * T, c.arrive_end * T, *in},
+                                          {c.leave_start * T, c.leave_end * T, out},
+                                          {c.leave_end * T, T, *up}};
   return KnotPath(std::move(segments), T);
 }
 

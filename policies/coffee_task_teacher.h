@@ -5,11 +5,12 @@
 //       hopper's opening as target (`beans`);
 //   (b) place the scoop under the spout and hold it there while the grounds fall (`place`): turn
 //       the scoop upright about its lip (untilt_knots IK postures), move its bowl point
-//       horizontally to above the approach point (clear of the hopper), down to the approach point (approach_distance_m from the spot under the spout, along approach_from_W,
-//       which points away from the grinder's column so the scoop never passes under or through
-//       it), slide in along that line (line_knots postures) to below_exit_m under the spout exit,
-//       hold, slide back out along the same line, then rise by rise_m (clear of the spout before
-//       the next primitive moves sideways);
+//       horizontally to above the approach point (clear of the hopper), down to the approach point
+//       (approach_distance_m from the spot under the spout, along approach_from_W, which points
+//       away from the grinder's column so the scoop never passes under or through it), slide in
+//       along that line (line_knots postures) to below_exit_m under the spout exit, hold, slide
+//       back out along the same line, then rise by rise_m (clear of the spout before the next
+//       primitive moves sideways);
 //   (c) pour the grounds into the brewing chamber: the same pour as (a) into the chamber
 //       (`grounds`).
 // Within each segment of (b) a minimum-jerk (quintic, rest-to-rest) parameter moves along the

@@ -23,8 +23,9 @@ CoffeeGrinder::CoffeeGrinder(const mjModel* model, const std::vector<int>& bean_
     : config_(config), model_(model) {
   if (!(config.grind_delay_s >= 0.0) || !(config.release_interval_s > 0.0) ||
       config.grounds_per_bean < 1) {
-    throw std::invalid_argument("CoffeeGrinder: grind_delay_s >= 0, release_interval_s > 0 and "
-                                "grounds_per_bean >= 1 expected");
+    throw std::invalid_argument(
+        "CoffeeGrinder: grind_delay_s >= 0, release_interval_s > 0 and "
+        "grounds_per_bean >= 1 expected");
   }
   mocap_ = model->body_mocapid[lookUp(model, mjOBJ_BODY, "grinder")];
   hopper_site_ = lookUp(model, mjOBJ_SITE, "grinder_hopper_top");
@@ -37,13 +38,14 @@ CoffeeGrinder::CoffeeGrinder(const mjModel* model, const std::vector<int>& bean_
     Particle p;
     const int joint = model->body_jntadr[body];
     if (joint < 0 || model->jnt_type[joint] != mjJNT_FREE) {
-      throw std::runtime_error(std::string("CoffeeGrinder: body ") + mj_id2name(model, mjOBJ_BODY, body) +
-                               " has no free joint");
+      throw std::runtime_error(std::string("CoffeeGrinder: body ") +
+                               mj_id2name(model, mjOBJ_BODY, body) + " has no free joint");
     }
     p.qpos = model->jnt_qposadr[joint];
     p.dof = model->jnt_dofadr[joint];
-    p.park_W = Eigen::Vector3d(kParkSpacing_m * static_cast<double>(beans_.size() + grounds_.size()),
-                               row_y, kParkHeight_m);
+    p.park_W =
+        Eigen::Vector3d(kParkSpacing_m * static_cast<double>(beans_.size() + grounds_.size()),
+                        row_y, kParkHeight_m);
     return p;
   };
   for (int body : bean_bodies) beans_.push_back(particle(body, 0.6));

@@ -1,9 +1,9 @@
 // The grinder of the whole coffee task (models/coffee_task.xml, thesis fig. 2.8) as a mechanism on
-// top of MuJoCo: a bean whose centre is inside the hopper (the open cup of radius hopperInnerRadius()
-// between the hopper's floor and its top) is ground — parked out of the way — and after
-// grind_delay_s its grounds (grounds_per_bean clumps, the bodies grounds0, grounds1, ... of
-// coffee_grounds.xml, taken in order) are ready. While the crank turns (setCranking), ready grounds
-// leave the spout one at a time, release_interval_s apart, each placed at the site
+// top of MuJoCo: a bean whose centre is inside the hopper (the open cup of radius
+// hopperInnerRadius() between the hopper's floor and its top) is ground — parked out of the way —
+// and after grind_delay_s its grounds (grounds_per_bean clumps, the bodies grounds0, grounds1, ...
+// of coffee_grounds.xml, taken in order) are ready. While the crank turns (setCranking), ready
+// grounds leave the spout one at a time, release_interval_s apart, each placed at the site
 // grinder_spout_exit with zero velocity; MuJoCo then lets them fall. The interval keeps two clumps
 // from being created inside each other.
 //
@@ -12,9 +12,9 @@
 // resets their position and velocity before every physics step, so they never fall and cost only
 // the copy.
 //
-// Frames and units: SI, world W of models/README.md; the grinder is a mocap body that is upright and
-// not turned, so its sites are offsets from its mocap position.
-// Invariants: ids looked up by name at construction; the hot path (beforeStep) allocates nothing.
+// Frames and units: SI, world W of models/README.md; the grinder is a mocap body that is upright
+// and not turned, so its sites are offsets from its mocap position. Invariants: ids looked up by
+// name at construction; the hot path (beforeStep) allocates nothing.
 #pragma once
 
 #include <mujoco/mujoco.h>
@@ -36,8 +36,9 @@ struct CoffeeGrinderConfig {
 
 class CoffeeGrinder {
  public:
-  // bean_bodies: the bodies of the beans it grinds, in order. Throws std::runtime_error if the model
-  // lacks the grinder's hopper, spout or grounds, or has fewer than grounds_per_bean clumps per bean.
+  // bean_bodies: the bodies of the beans it grinds, in order. Throws std::runtime_error if the
+  // model lacks the grinder's hopper, spout or grounds, or has fewer than grounds_per_bean clumps
+  // per bean.
   CoffeeGrinder(const mjModel* model, const std::vector<int>& bean_bodies,
                 const CoffeeGrinderConfig& config = {});
 
@@ -71,9 +72,11 @@ class CoffeeGrinder {
   CoffeeGrinderConfig config_;
   const mjModel* model_;
   int mocap_ = -1, hopper_site_ = -1, spout_site_ = -1;
-  double hopper_inner_radius_m_ = 0.0, hopper_floor_top_m_ = 0.0;  // floor: above the grinder origin
+  double hopper_inner_radius_m_ = 0.0,
+         hopper_floor_top_m_ = 0.0;  // floor: above the grinder origin
   std::vector<Particle> beans_, grounds_;
-  std::vector<double> ready_s_;  // per clump: when it may leave the spout (inf: its bean not ground)
+  std::vector<double>
+      ready_s_;  // per clump: when it may leave the spout (inf: its bean not ground)
   int beans_ground_ = 0;
   int released_ = 0;
   double last_release_s_ = 0.0;

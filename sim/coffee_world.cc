@@ -80,7 +80,9 @@ CoffeeWorld::CoffeeWorld(const CoffeeWorldConfig& config) {
     bean_geom_.push_back(id(mjOBJ_GEOM, name + "_geom"));
   }
   std::vector<int> bean_bodies;
-  for (int i = 0; i < numBeans(); ++i) bean_bodies.push_back(id(mjOBJ_BODY, "bean" + std::to_string(i)));
+  for (int i = 0; i < numBeans(); ++i) {
+    bean_bodies.push_back(id(mjOBJ_BODY, "bean" + std::to_string(i)));
+  }
   if (mj_name2id(model_, mjOBJ_BODY, "grounds0") >= 0) {
     grinder_ = std::make_unique<CoffeeGrinder>(model_, bean_bodies, config.grinder);
   }

@@ -98,8 +98,12 @@ RenderJob readJob(const std::string& config_path) {
   job.num_cameras = static_cast<int>(params.integer("cameras", coffee ? 0 : 4, 0, 100));
   if (coffee) {
     job.episode = RenderedEpisode::kCoffeeTask;
-    if (job.num_cameras != 0) params.fail("cameras", "the coffee task shows the scene's cameras: 0");
-    if (params.has("duration_s")) params.fail("duration_s", "the coffee task lasts its own duration");
+    if (job.num_cameras != 0) {
+      params.fail("cameras", "the coffee task shows the scene's own cameras: set 0");
+    }
+    if (params.has("duration_s")) {
+      params.fail("duration_s", "the coffee task lasts its own duration");
+    }
     if (params.has("ball")) params.fail("ball", "only for episode: table_tennis");
     job.coffee = readCoffeeTaskConfig(params.section("coffee_task"));
   } else if (params.has("coffee_task")) {

@@ -122,8 +122,8 @@ CoffeeTask::CoffeeTask(const CoffeeTaskConfig& config) : c_(config) {
   spout_offset_ = world.grinder()->spoutExit(world.data()) - c_.grinder_W;
   opening_offset_ = world.chamberOpening() - world.machineOrigin();
   ball_offset_ = world.machineBallOffset();
-  teacher_ = std::make_unique<policies::CoffeeTaskTeacher>(lip_in_flange_, bowl_in_flange_,
-                                                           c_.teacher);
+  teacher_ =
+      std::make_unique<policies::CoffeeTaskTeacher>(lip_in_flange_, bowl_in_flange_, c_.teacher);
   if (c_.policy == CoffeeTaskPolicy::kProMP) learn();
 }
 
@@ -156,20 +156,23 @@ void CoffeeTask::learn() {
     const auto demo = teacher_->demonstrate(grinder + hopper_offset_, grinder + spout_offset_,
                                             machine + opening_offset_, q_start, rng);
     if (!demo) continue;
-    const Targets placed{grinder + hopper_offset_, grinder + spout_offset_, machine + opening_offset_};
+    const Targets placed{grinder + hopper_offset_, grinder + spout_offset_,
+                         machine + opening_offset_};
     const policies::PrimitiveMotion* motions[] = {&demo->pour_beans, &demo->place,
                                                   &demo->pour_grounds};
     for (int s = 0; s < kCoffeeSteps; ++s) {
       demos[s].push_back(sampled(*motions[s]));
       const std::vector<Target> goals = targetsOf(s, placed);
       for (std::size_t i = 0; i < goals.size(); ++i) {
-        const Eigen::Isometry3d X_W7 = fk.forward(motions[s]->sample(goals[i].z * motions[s]->duration_s).q_rad);
+        const Eigen::Isometry3d X_W7 =
+            fk.forward(motions[s]->sample(goals[i].z * motions[s]->duration_s).q_rad);
         task_points_[s][i] += X_W7.linear().transpose() * (goals[i].p_W - X_W7.translation());
       }
     }
   }
   demos_used_ = static_cast<int>(demos[0].size());
-  if (demos_used_ == 0) throw std::runtime_error("CoffeeTask: the teacher planned no demonstration");
+  if (demos_used_ == 0)
+    throw std::runtime_error("CoffeeTask: the teacher planned no demonstration");
   for (auto& points : task_points_) {
     for (Eigen::Vector3d& p : points) p /= demos_used_;
   }
@@ -235,8 +238,9 @@ std::optional<std::vector<sim::DesiredJoints>> CoffeeTask::plan(int step, const 
   return ticksOf(*motion);
 }
 
-CoffeeTaskOutcome CoffeeTask::run(sim::CoffeeWorld& world, std::mt19937_64& rng,
-                                  const std::function<void(const sim::CoffeeWorld&)>& after_step) const {
+CoffeeTaskOutcome CoffeeTask::run(
+    sim::CoffeeWorld& world, std::mt19937_64& rng,
+    const std::function<void(const sim::CoffeeWorld&)>& after_step) const {
   std::normal_distribution<double> n01(0.0, 1.0);
   const Eigen::Vector3d grinder_W =
       c_.grinder_W + c_.placement_sd_m * Eigen::Vector3d(n01(rng), n01(rng), 0.0);
@@ -251,9 +255,9 @@ CoffeeTaskOutcome CoffeeTask::run(sim::CoffeeWorld& world, std::mt19937_64& rng,
   out.report_error_mm = std::numeric_limits<double>::quiet_NaN();
   const auto ball = observeMachineBall(c_.vision, world, rng);
   if (ball) out.report_error_mm = 1e3 * (*ball - world.machineBallPosition()).norm();
-  const Targets targets{grinder_W + hopper_offset_, grinder_W + spout_offset_,
-                        ball ? Eigen::Vector3d(*ball - ball_offset_ + opening_offset_)
-                             : Eigen::Vector3d::Zero()};
+  const Targets targets{
+      grinder_W + hopper_offset_, grinder_W + spout_offset_,
+      ball ? Eigen::Vector3d(*ball - ball_offset_ + opening_offset_) : Eigen::Vector3d::Zero()};
   out.planned = ball.has_value();
   sim::ArmController controller(world.model(), world.arm());
   const int per_tick = static_cast<int>(std::lround(kControlDt_s / world.timestep()));

@@ -29,14 +29,13 @@
 // Frames and units: SI, world W of models/README.md.
 #pragma once
 
+#include <Eigen/Core>
 #include <array>
 #include <functional>
 #include <memory>
 #include <optional>
 #include <random>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "core/promp/basis_functions.h"
 #include "core/promp/promp.h"

@@ -253,7 +253,8 @@ std::optional<Plan> CoffeePouring::planProMP(const Eigen::Vector3d& opening_W,
   // frame 7. Algorithm 3 conditions on each in turn.
   const policies::CoffeeTeacherConfig& t = c_.teacher;
   const Eigen::Vector3d target = opening_W + Eigen::Vector3d(0.0, 0.0, t.pour_height_m);
-  const double var = c_.target_sd_m * c_.target_sd_m + c_.vision.report_noise_m * c_.vision.report_noise_m;
+  const double var =
+      c_.target_sd_m * c_.target_sd_m + c_.vision.report_noise_m * c_.vision.report_noise_m;
   const std::pair<double, Eigen::Vector3d> points[] = {
       {t.approach_end, Eigen::Vector3d(0.0, t.lip_back_m, 0.0)},
       {t.tilt_end, t.lip_back_m * Eigen::Vector3d(std::sin(t.tilt_rad), std::cos(t.tilt_rad), 0.0)}};

@@ -11,12 +11,13 @@
 // clumps in the scoop at b's end), grounds_in_chamber (fraction of the released clumps in the
 // chamber at the end); report_error_mm (the cameras' machine position error); no_plan (the ball
 // was not seen or a plan had no IK solution); unstable (MuJoCo warned).
+#include "experiments/lab/coffee_task.h"
+
 #include <cmath>
 #include <limits>
 #include <memory>
 
 #include "experiments/harness/experiment.h"
-#include "experiments/lab/coffee_task.h"
 
 namespace ttlab::experiments {
 namespace {
@@ -27,12 +28,12 @@ class CoffeeTaskExperiment final : public Experiment {
 
   std::vector<MetricSpec> metrics() const override {
     using K = MetricSpec::Kind;
-    return {{"a_success", K::kRate},        {"b_success", K::kRate},
-            {"c_success", K::kRate},        {"task_success", K::kRate},
-            {"a_dangerous", K::kRate},      {"b_dangerous", K::kRate},
-            {"c_dangerous", K::kRate},      {"beans_ground", K::kMean},
-            {"grounds_caught", K::kMean},   {"grounds_in_chamber", K::kMean},
-            {"report_error_mm", K::kMean},  {"no_plan", K::kRate},
+    return {{"a_success", K::kRate},       {"b_success", K::kRate},
+            {"c_success", K::kRate},       {"task_success", K::kRate},
+            {"a_dangerous", K::kRate},     {"b_dangerous", K::kRate},
+            {"c_dangerous", K::kRate},     {"beans_ground", K::kMean},
+            {"grounds_caught", K::kMean},  {"grounds_in_chamber", K::kMean},
+            {"report_error_mm", K::kMean}, {"no_plan", K::kRate},
             {"unstable", K::kRate}};
   }
 
@@ -84,7 +85,9 @@ class CoffeeTaskExperiment final : public Experiment {
 TTLAB_REGISTER_EXPERIMENT("coffee_task",
                           "The whole coffee task as three primitives: beans into the grinder, the "
                           "scoop under the spout, grounds into the chamber (thesis fig. 2.8)",
-                          [](const Params& p) { return std::make_unique<CoffeeTaskExperiment>(p); });
+                          [](const Params& p) {
+                            return std::make_unique<CoffeeTaskExperiment>(p);
+                          });
 
 }  // namespace
 }  // namespace ttlab::experiments

@@ -25,7 +25,8 @@ CoffeeWorldConfig taskScene() {
 }
 
 void placeBean(CoffeeWorld& w, int i, const Eigen::Vector3d& p_W) {
-  const int joint = mj_name2id(w.model(), mjOBJ_JOINT, ("bean" + std::to_string(i) + "_free").c_str());
+  const int joint =
+      mj_name2id(w.model(), mjOBJ_JOINT, ("bean" + std::to_string(i) + "_free").c_str());
   mjtNum* q = w.data()->qpos + w.model()->jnt_qposadr[joint];
   mjtNum* v = w.data()->qvel + w.model()->jnt_dofadr[joint];
   for (int k = 0; k < 3; ++k) q[k] = p_W[k];
@@ -118,8 +119,8 @@ TEST_F(CoffeeGrinderTest, BeansOutsideTheHopperAreNotGround) {
   w.reset(kArmUp, kMachine_W, kGrinder_W, rng);
   const CoffeeGrinder& g = *w.grinder();
   EXPECT_FALSE(g.insideHopper(w.data(), g.hopperTop(w.data()) + Eigen::Vector3d(0, 0, 0.01)));
-  EXPECT_FALSE(g.insideHopper(w.data(), g.hopperTop(w.data()) +
-                                            Eigen::Vector3d(g.hopperInnerRadius() + 0.001, 0, -0.03)));
+  EXPECT_FALSE(g.insideHopper(
+      w.data(), g.hopperTop(w.data()) + Eigen::Vector3d(g.hopperInnerRadius() + 0.001, 0, -0.03)));
   EXPECT_TRUE(g.insideHopper(w.data(), g.hopperTop(w.data()) + Eigen::Vector3d(0, 0, -0.03)));
   for (int s = 0; s < 100; ++s) w.step();
   EXPECT_EQ(g.beansGround(), 0);

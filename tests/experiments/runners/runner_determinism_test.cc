@@ -36,7 +36,8 @@ const std::vector<TinyRun>& tinyRuns() {
       "params.tvae_training.max_epochs=1", "params.tvae_training.patience=1"};
   static const std::vector<TinyRun> runs = {
       {"coffee_pouring", "table_2_2.yaml", {"trials=2", "sweep={demos: [2]}"}},
-      {"coffee_task", "coffee_task.yaml", {"trials=2", "sweep={policy: [promp]}", "params.demos=2"}},
+      {"coffee_task", "coffee_task.yaml",
+       {"trials=2", "sweep={policy: [promp]}", "params.demos=2"}},
       {"forecast_error_vs_horizon", "fig_4_3.yaml", kForecast},
       {"forecast_error_vs_observations", "fig_4_4.yaml", kForecast},
       {"gun_landing", "gun_landing.yaml", {"trials=3", "sweep.topspin_radps=[0, 60]"}},
