@@ -1,15 +1,15 @@
 # The whole coffee task of thesis section 2.4.2 (fig. 2.8) as a sequence of three primitives:
 # pour the beans into the grinder's hopper, hold the scoop under its spout while the grounds fall,
 # pour the grounds into the brewing chamber (experiments/runners/coffee_task.cc, models/
-# coffee_task.xml). One ProMP per primitive learned (Algorithm 1, MAP) from the teacher's
+# coffee_task.xml). One ProMP per primitive learned (Algorithm 1, MAP) from 12 of the teacher's
 # demonstrations at grinder and machine placements around the nominal ones; each trial places
 # both anew (1 cm sd), starts each primitive at the current joints (joint-space conditioning) and
 # adapts it (Algorithm 3) to the grinder's position and to the machine's as the cameras report
 # its ball (geometric vision, 1.3 px). The thesis gives no numbers for the whole task (no
 # reference: section). The demonstrator's baseline: `--set params.policy=teacher`.
 #
-# Seeds: development seed 11 (the teacher's shape, the demonstrations' number, the basis and the
-# learning method were chosen on it), reporting seed 29 (`seed:`). One choice was not made blind to
+# Seeds: development seed 11 (the teacher's shape, the demonstrations' number and the basis were
+# chosen on it; MAP is the thesis's method), reporting seed 29 (`seed:`). One choice was not made blind to
 # the reporting seed: that the demonstrations start from varied rest postures (start_sd_rad, as the
 # trials do) came from looking at its failed trials, where a start a few hundredths of a radian off
 # the demonstrations' single start made joint-space conditioning throw the weights away.
@@ -22,7 +22,7 @@ sweep:
 params:
   demos: 12
   demo_seed: 1
-  learning: lsm
+  learning: map
   basis: {num_rbf: 20, rbf_width: 0.03, poly_degree: 1}
   teacher:
     pour_beans: {aim_sd_m: 0.003, height_sd_m: 0.005, tilt_sd_rad: 0.05}

@@ -69,7 +69,7 @@ CoffeeTaskConfig readCoffeeTaskConfig(const Params& p) {
   c.demos = static_cast<int>(p.integer("demos", c.demos, 1, 50));
   c.demo_seed = static_cast<std::uint64_t>(p.integer("demo_seed", 1, 0));
   c.learning.method = parseLearningMethod(
-      p.choice("learning", {"map", "mle", "mle-blockdiag", "em-dirac", "lsm"}, "lsm"));
+      p.choice("learning", {"map", "mle", "mle-blockdiag", "em-dirac", "lsm"}, "map"));
   const Params b = p.section("basis");
   c.basis.num_rbf = static_cast<int>(b.integer("num_rbf", c.basis.num_rbf, 0, 80));
   c.basis.rbf_width = b.number("rbf_width", c.basis.rbf_width, 1e-3, 10.0);

@@ -4,7 +4,7 @@
 // grounds into the brewing chamber — each starting at the joints where the previous one ended.
 //
 // Learning (policy promp): for each primitive a ProMP over the 7 joints is learned with Algorithm 1
-// (`learning`, least squares by default: see CoffeeTaskConfig) from `demos` teacher demonstrations
+// (`learning`, MAP by default) from `demos` teacher demonstrations
 // (policies/coffee_task_teacher.h), demonstration k with the grinder and the machine at their
 // nominal positions plus N(0, demo_spread_m^2) per table axis and the arm at the teacher's start
 // plus N(0, start_sd_rad^2) per joint, drawn from (demo_seed, k) only.
@@ -54,14 +54,7 @@ struct CoffeeTaskConfig {
   CoffeeTaskPolicy policy = CoffeeTaskPolicy::kProMP;
   int demos = 12;
   std::uint64_t demo_seed = 1;
-  // Least squares by default: with 20 RBFs per joint MAP's prior (2KD + 2 pseudo-observations)
-  // outweighs a dozen demonstrations here and its primitives miss the hopper (as table 2.2's
-  // runner test found for the pour).
-  LearningOptions learning = [] {
-    LearningOptions o;
-    o.method = LearningMethod::kLsm;
-    return o;
-  }();
+  LearningOptions learning;  // Algorithm 1's MAP
   BasisConfig basis{20, 0.03, 1};
   policies::CoffeeTaskTeacherConfig teacher;
   sim::CoffeeGrinderConfig grinder;

@@ -24,11 +24,11 @@ RunSummary runCoffeeTask(const std::string& out_dir, const std::vector<std::stri
   return runExperimentConfig(options);
 }
 
-// Six episodes of the learned sequence (12 demonstrations, as the config; ~30 s on one core).
-// Each step must succeed in at least 5 of 6 episodes and the whole task in at least 4 of 6; no
-// step may touch an obstacle. Measured on this seed: step a 5/6 (one bean of 48 missed the
-// hopper), b and c 6/6, task 5/6, nothing touched (the report seed's 40 episodes: 39/40, none
-// touched). A primitive broken by a regression (a missed hopper, scoop or chamber, a path through
+// Six episodes of the learned sequence (12 demonstrations learned by MAP, as the config; ~50 s on
+// one core, most of it MAP's EM). Each step must succeed in at least 5 of 6 episodes and the whole
+// task in at least 4 of 6; no step may touch an obstacle. Measured on this seed: every step 6/6,
+// nothing touched (least squares instead: step a 5/6, one bean of 48 off the hopper). A primitive
+// broken by a regression (a missed hopper, scoop or chamber, a path through
 // the grinder) fails most episodes at its step; one episode of slack per bound because a single
 // bean off the lip fails a whole step. The run is deterministic, so the bounds do not flicker.
 TEST(CoffeeTask, LearnedSequenceSucceedsStepByStepWithoutTouching) {
