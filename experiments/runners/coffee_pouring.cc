@@ -9,9 +9,10 @@
 // pours once at each, its joint trajectory sampled at 100 Hz is a demonstration, and Algorithm 1
 // (`learning:`) learns a ProMP over the 7 joints. Trial i places the machine at position
 // i mod 20 (T1..T10, then V1..V10) plus a placement error (sd `placement_sd_m` per axis); the
-// cameras report the tracking ball (geometric vision: the ball projected into the scene's four
-// cameras with pixel noise, consensus over `frames` frames at 60 Hz, averaged; plus isotropic
-// noise `report_noise_m` on the reported position); the arm starts at the teacher's start posture
+// cameras report the tracking ball (experiments/lab/coffee_vision.h, `vision.mode`: geometric,
+// the ball projected into the scene's four cameras with pixel noise, consensus over `frames`
+// frames, averaged; or rendered, one frame per camera through the 5x5 unit detector trained on
+// `train_frames` rendered frames of this scene; plus isotropic noise `report_noise_m`); the arm starts at the teacher's start posture
 // plus noise `start_sd_rad` per joint (the teacher's demonstrations start likewise). `policy:
 // promp` conditions the ProMP (Algorithm 3) on the reported opening, twice — the scoop's aim
 // points, the points the teacher holds above the chamber's centre, at the phase where the teacher
@@ -30,7 +31,9 @@
 #include <Eigen/Cholesky>
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <memory>
+#include <mutex>
 #include <optional>
 
 #include "core/check.h"
@@ -71,6 +74,8 @@ struct CoffeeConfig {
   double target_sd_m = 0.003;  // Sigma_x of Algorithm 3 (plus the reported noise's variance)
   double settle_s = 1.0;
   CoffeeVisionConfig vision;  // the machine's ball as the cameras report it
+  int train_frames = 40;      // rendered vision: the detector's training frames
+  std::uint64_t train_seed = 1;
 };
 
 CoffeeConfig readConfig(const Params& p) {
@@ -99,12 +104,15 @@ CoffeeConfig readConfig(const Params& p) {
   c.target_sd_m = p.number("target_sd_m", c.target_sd_m, 1e-4, 0.1);
   c.settle_s = p.number("settle_s", c.settle_s, 0.0, 10.0);
   const Params v = p.section("vision");
-  c.vision.mode = v.choice("mode", {"geometric", "truth"}, "geometric") == "truth"
-                      ? CoffeeVision::kTruth
-                      : CoffeeVision::kGeometric;
+  const std::string mode = v.choice("mode", {"geometric", "rendered", "truth"}, "geometric");
+  c.vision.mode = mode == "rendered" ? CoffeeVision::kRendered
+                  : mode == "truth"  ? CoffeeVision::kTruth
+                                     : CoffeeVision::kGeometric;
   c.vision.pixel_noise_px = v.number("pixel_noise_px", c.vision.pixel_noise_px, 0.0, 50.0);
   c.vision.frames = static_cast<int>(v.integer("frames", c.vision.frames, 1, 1000));
   c.vision.report_noise_m = v.number("report_noise_m", c.vision.report_noise_m, 0.0, 0.2);
+  c.train_frames = static_cast<int>(v.integer("train_frames", c.train_frames, 1, 100000));
+  c.train_seed = static_cast<std::uint64_t>(v.integer("train_seed", 1, 0));
   return c;
 }
 
@@ -182,6 +190,7 @@ class CoffeePouring final : public Experiment {
                                                          c_.teacher);
     opening_offset_ = world.chamberOpening() - world.machineOrigin();
     ball_offset_ = world.machineBallOffset();
+    if (c_.vision.mode == CoffeeVision::kRendered) classifier_ = detector();
     if (c_.policy == CoffeePolicy::kProMP) learn();
   }
 
@@ -203,6 +212,7 @@ class CoffeePouring final : public Experiment {
  private:
   void learn();
   void writePattern() const;
+  vision::BallClassifier detector() const;
   // Where the arm is when a pour starts, demonstrated or executed: near the teacher's start
   // posture (sd start_sd_rad per joint), as an arm moved there by hand or by the last primitive.
   sim::ArmVector startJoints(std::mt19937_64& rng) const;
@@ -213,6 +223,7 @@ class CoffeePouring final : public Experiment {
   Eigen::Matrix3Xd positions_;
   Eigen::Vector3d lip_in_flange_, opening_offset_, ball_offset_;
   std::unique_ptr<policies::CoffeeTeacher> teacher_;
+  std::optional<vision::BallClassifier> classifier_;
   std::optional<ProMP> promp_;
   double demos_used_ = 0.0;
 };
@@ -222,6 +233,25 @@ sim::ArmVector CoffeePouring::startJoints(std::mt19937_64& rng) const {
   sim::ArmVector q = teacher_->startJoints();
   for (int j = 0; j < sim::kArmDofs; ++j) q[j] += c_.start_sd_rad * n01(rng);
   return q;
+}
+
+// The rendered vision's detector, trained once per process for each (train_frames, train_seed):
+// the cells of a sweep share it.
+vision::BallClassifier CoffeePouring::detector() const {
+  static std::mutex mutex;
+  static std::map<std::pair<int, std::uint64_t>, vision::BallClassifier> trained;
+  const std::lock_guard<std::mutex> lock(mutex);
+  const auto key = std::make_pair(c_.train_frames, c_.train_seed);
+  if (const auto it = trained.find(key); it != trained.end()) return it->second;
+  CoffeeDetectorTraining scene;
+  scene.frames = c_.train_frames;
+  scene.p_WAreaCentre = kAreaCentre_W;
+  scene.width_m = kAreaWidth_m;
+  scene.height_m = kAreaHeight_m;
+  scene.p_WGrinder = kGrinder_W;
+  scene.q_arm_rad = teacher_->startJoints();
+  std::mt19937_64 rng = makeRng(c_.train_seed, {0xC0FFEE});
+  return trained.emplace(key, trainCoffeeDetector(scene, rng)).first->second;
 }
 
 void CoffeePouring::writePattern() const {
@@ -301,7 +331,8 @@ TrialRecord CoffeePouring::runTrial(std::int64_t trial, std::mt19937_64& rng) co
 
   sim::CoffeeWorld world;
   world.reset(q_start, machine_W, kGrinder_W, rng);
-  const auto ball = observeMachineBall(c_.vision, world, rng);
+  const auto ball =
+      observeMachineBall(c_.vision, world, rng, classifier_ ? &*classifier_ : nullptr);
   std::optional<Plan> plan;
   double report_error_mm = std::numeric_limits<double>::quiet_NaN();
   if (ball) {
