@@ -9,13 +9,14 @@
 # reference: section). The demonstrator's baseline: `--set params.policy=teacher`.
 #
 # Seeds: development seed 11 (the teacher's shape, the demonstrations' number and the basis were
-# chosen on it; MAP is the thesis's method), reporting seed 29 (`seed:`). One choice was not made blind to
-# the reporting seed: that the demonstrations start from varied rest postures (start_sd_rad, as the
-# trials do) came from looking at its failed trials, where a start a few hundredths of a radian off
-# the demonstrations' single start made joint-space conditioning throw the weights away.
+# chosen on it; MAP is the thesis's method), reporting seed 31 (`seed:`). Seed 29 was the first
+# reporting seed, but one choice was not made blind to it: that the demonstrations start from
+# varied rest postures (start_sd_rad, as the trials do) came from looking at its failed trials,
+# where a start a few hundredths of a radian off the demonstrations' single start made joint-space
+# conditioning throw the weights away. So 29 is no longer reported.
 experiment: coffee_task
 description: "The whole coffee task as three primitives, judged per step (thesis fig. 2.8)"
-seed: 29
+seed: 31
 trials: 40
 sweep:
   policy: [promp, teacher]
