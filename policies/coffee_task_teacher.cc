@@ -9,40 +9,14 @@
 namespace ttlab::policies {
 namespace {
 
-// Rest-to-rest quintic s(u) = 10u^3 - 15u^4 + 6u^5 and its first two derivatives in u.
-void minimumJerk(double u, double* s, double* ds, double* dds) {
-  u = std::clamp(u, 0.0, 1.0);
-  const double u2 = u * u, u3 = u2 * u;
-  *s = u3 * (10.0 - 15.0 * u + 6.0 * u2);
-  *ds = 30.0 * u2 * (1.0 - 2.0 * u + u2);
-  *dds = 60.0 * u * (1.0 - 3.0 * u + 2.0 * u2);
-}
-
-// A posture near q_seed with the task point at p_W and the scoop's floor normal n_W; q_seed is
-// also the preferred posture, so consecutive postures stay on one IK branch. As CoffeeTeacher's:
-// near the reach's edge the posture pull can stall, so it continues weaker, then without.
-std::optional<RobotJoints> solve(const TeacherArm& arm, const Eigen::Vector3d& p_W,
-                                 const Eigen::Vector3d& n_W, const RobotJoints& q_seed) {
-  IkOptions options;
-  options.max_iterations = 400;
-  IkResult r = racketInverseKinematics(arm, p_W, n_W, q_seed, q_seed, options);
-  for (double gain : {0.02, 0.0}) {
-    if (r.converged) break;
-    options.posture_gain = gain;
-    r = racketInverseKinematics(arm, p_W, n_W, r.q_rad, q_seed, options);
-  }
-  if (!r.converged) return std::nullopt;
-  return r.q_rad;
-}
-
 // Postures along the straight line a -> b (count knots after the seed), upright scoop.
 std::optional<std::vector<RobotJoints>> line(const TeacherArm& arm, const Eigen::Vector3d& a,
                                              const Eigen::Vector3d& b, int count,
                                              const RobotJoints& q_at_a) {
   std::vector<RobotJoints> knots{q_at_a};
   for (int k = 1; k <= count; ++k) {
-    const auto q = solve(arm, a + (b - a) * (static_cast<double>(k) / count),
-                         Eigen::Vector3d::UnitZ(), knots.back());
+    const auto q = scoopPosture(arm, a + (b - a) * (static_cast<double>(k) / count),
+                                Eigen::Vector3d::UnitZ(), knots.back());
     if (!q) return std::nullopt;
     knots.push_back(*q);
   }
@@ -155,9 +129,9 @@ std::optional<KnotPath> CoffeeTaskTeacher::planPlace(const Eigen::Vector3d& p_WS
   for (int k = 1; k <= c.untilt_knots; ++k) {
     const double f = static_cast<double>(k) / c.untilt_knots;
     const double angle = tilt * (1.0 - f);
-    const auto q =
-        solve(beans_.arm(), lip_W + Eigen::Vector3d(0.0, 0.0, f * c.untilt_rise_m),
-              std::cos(angle) * Eigen::Vector3d::UnitZ() + std::sin(angle) * side_W, untilt.back());
+    const auto q = scoopPosture(
+        beans_.arm(), lip_W + Eigen::Vector3d(0.0, 0.0, f * c.untilt_rise_m),
+        std::cos(angle) * Eigen::Vector3d::UnitZ() + std::sin(angle) * side_W, untilt.back());
     if (!q) return std::nullopt;
     untilt.push_back(*q);
   }

@@ -6,9 +6,7 @@
 #include "core/check.h"
 
 namespace ttlab::policies {
-namespace {
 
-// Rest-to-rest quintic s(u) = 10u^3 - 15u^4 + 6u^5 and its first two derivatives in u.
 void minimumJerk(double u, double* s, double* ds, double* dds) {
   u = std::clamp(u, 0.0, 1.0);
   const double u2 = u * u, u3 = u2 * u;
@@ -17,10 +15,8 @@ void minimumJerk(double u, double* s, double* ds, double* dds) {
   *dds = 60.0 * u * (1.0 - 3.0 * u + 2.0 * u2);
 }
 
-// A posture near q_seed with the lip at p_W and the scoop's floor normal n_W; q_seed is also the
-// preferred posture, so consecutive postures of one pour stay on the same IK branch.
-std::optional<RobotJoints> solve(const TeacherArm& arm, const Eigen::Vector3d& p_W,
-                                 const Eigen::Vector3d& n_W, const RobotJoints& q_seed) {
+std::optional<RobotJoints> scoopPosture(const TeacherArm& arm, const Eigen::Vector3d& p_W,
+                                        const Eigen::Vector3d& n_W, const RobotJoints& q_seed) {
   IkOptions options;
   options.max_iterations = 400;
   IkResult r = racketInverseKinematics(arm, p_W, n_W, q_seed, q_seed, options);
@@ -34,8 +30,6 @@ std::optional<RobotJoints> solve(const TeacherArm& arm, const Eigen::Vector3d& p
   if (!r.converged) return std::nullopt;
   return r.q_rad;
 }
-
-}  // namespace
 
 TeacherArm coffeeTeacherArm(const Eigen::Vector3d& lip_in_flange) {
   TeacherArm arm = defaultTeacherArm();
@@ -89,7 +83,7 @@ CoffeeTeacher::CoffeeTeacher(const TeacherArm& arm, const CoffeeTeacherConfig& c
               kWhere, "standard deviations must be >= 0");
   // Seed: elbow bent forward, wrist turned so frame 7's x points up with the handle forward.
   const RobotJoints seed = (RobotJoints() << 0.0, 0.6, 0.0, 1.9, 0.0, -0.9, 1.5708).finished();
-  const auto q = solve(arm_, config.start_lip_W, Eigen::Vector3d::UnitZ(), seed);
+  const auto q = scoopPosture(arm_, config.start_lip_W, Eigen::Vector3d::UnitZ(), seed);
   TTLAB_CHECK(q.has_value(), kWhere, "no IK solution for the start posture at ",
               config.start_lip_W.transpose());
   q_home_ = *q;
@@ -99,14 +93,14 @@ std::optional<CoffeePour> CoffeeTeacher::planWith(const Eigen::Vector3d& p_WCent
                                                   const RobotJoints& q_start) const {
   // Tilt towards the lip side: the lip wall's outward direction (frame 7's +y) at "above",
   // found at the centre first, then the lip moved back against it.
-  const auto q_centre = solve(arm_, p_WCentre, Eigen::Vector3d::UnitZ(), q_start);
+  const auto q_centre = scoopPosture(arm_, p_WCentre, Eigen::Vector3d::UnitZ(), q_start);
   if (!q_centre) return std::nullopt;
   Eigen::Vector3d side_W = WamKinematics(arm_.kinematics).forward(*q_centre).linear().col(1);
   side_W.z() = 0.0;
   if (side_W.norm() < 1e-6) return std::nullopt;
   side_W.normalize();
   const Eigen::Vector3d p_WLip = p_WCentre - config_.lip_back_m * side_W;
-  const auto q_above = solve(arm_, p_WLip, Eigen::Vector3d::UnitZ(), *q_centre);
+  const auto q_above = scoopPosture(arm_, p_WLip, Eigen::Vector3d::UnitZ(), *q_centre);
   if (!q_above) return std::nullopt;
   std::vector<RobotJoints> tilt{*q_above};
   constexpr double kHorizontal_rad = 0.5 * 3.14159265358979323846;
@@ -119,7 +113,7 @@ std::optional<CoffeePour> CoffeeTeacher::planWith(const Eigen::Vector3d& p_WCent
             ? std::max(0.0, (angle - kHorizontal_rad) / (tilt_rad - kHorizontal_rad))
             : 0.0;
     const Eigen::Vector3d p_WLipNow = p_WLip - descent * config_.pour_drop_m * Eigen::Vector3d::UnitZ();
-    const auto q = solve(arm_, p_WLipNow, n_W, tilt.back());
+    const auto q = scoopPosture(arm_, p_WLipNow, n_W, tilt.back());
     if (!q) return std::nullopt;
     tilt.push_back(*q);
   }

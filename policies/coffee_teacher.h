@@ -51,6 +51,16 @@ struct CoffeeTeacherConfig {
 // and the scoop's floor normal (+x of frame 7) as the direction IK controls.
 TeacherArm coffeeTeacherArm(const Eigen::Vector3d& lip_in_flange);
 
+// A posture near q_seed with the arm's task point at p_W (m) and the scoop's floor normal along
+// n_W; q_seed is also the preferred posture, so consecutive postures stay on one IK branch.
+// nullopt if IK does not converge.
+std::optional<RobotJoints> scoopPosture(const TeacherArm& arm, const Eigen::Vector3d& p_W,
+                                        const Eigen::Vector3d& n_W, const RobotJoints& q_seed);
+
+// The rest-to-rest quintic s(u) = 10u^3 - 15u^4 + 6u^5 (u clamped to [0, 1]) and its first two
+// derivatives in u: the teacher's timing of a segment.
+void minimumJerk(double u, double* s, double* ds, double* dds);
+
 // A planned pour: three postures and the phase knots that join them.
 class CoffeePour {
  public:
