@@ -14,6 +14,12 @@ rows:
   - {artefact: "Section 2.2.3: ball ProMP prediction error at 1.2 s, Algorithm 1 (cm)",
      result: fig_2_5, config: configs/fig_2_5.yaml, row: {method: map, iteration: 20},
      column: prediction_error_cm}
+  - {artefact: "Table 2.2: coffee pour, validation success from 2 demonstrations (MAP)",
+     result: table_2_2, config: configs/table_2_2.yaml,
+     row: {demos: 2, learning: map, vision.report_noise_m: 0}, column: validation_success}
+  - {artefact: "Table 2.2: coffee pour, validation success from 5 demonstrations (MAP)",
+     result: table_2_2, config: configs/table_2_2.yaml,
+     row: {demos: 5, learning: map, vision.report_noise_m: 0}, column: validation_success}
   - {artefact: "Table 2.3: hit rate, re-planning + Gaussian prior", result: table_2_3,
      config: configs/table_2_3.yaml, row: {replanning: true, hit_prior: gaussian}, column: hit_rate}
   - {artefact: "Table 2.3: success rate, re-planning + Gaussian prior", result: table_2_3,
