@@ -20,6 +20,7 @@
 #include "experiments/lab/forecast_data.h"
 #include "experiments/lab/forecast_vision.h"
 #include "experiments/lab/input_files.h"
+#include "experiments/lab/render_job.h"
 #include "vision/ball_classifier.h"
 #include "vision/rig_yaml.h"
 #include "vision/triangulation.h"
@@ -66,6 +67,15 @@ void runConfig(const std::string& bytes) {
   options.config_text = bytes;
   try {
     experiments::resolveConfig(options);
+  } catch (const std::exception& e) {
+    checkConfigRefusal(e, false);
+  }
+}
+
+// A `ttlab render` config, named as if it were in configs/.
+void runRenderConfig(const std::string& bytes) {
+  try {
+    experiments::readRenderJob(experiments::parseYaml(bytes, configSource()));
   } catch (const std::exception& e) {
     checkConfigRefusal(e, false);
   }
@@ -304,6 +314,7 @@ void runCsv(const std::string& bytes) {
 const std::vector<FuzzTarget>& fuzzTargets() {
   static const std::vector<FuzzTarget> targets = {
       {"config", runConfig},
+      {"render_config", runRenderConfig},
       {"set_override", runOverrides},
       {"rig_yaml", runRigYaml},
       {"classifier", runClassifier},
