@@ -30,11 +30,11 @@
 // not in the set.
 #include <Eigen/Cholesky>
 #include <cmath>
-#include <fstream>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <sstream>
 
 #include "core/check.h"
 #include "core/kinematics/wam_kinematics.h"
@@ -42,6 +42,7 @@
 #include "core/promp/promp_task_space.h"
 #include "core/random.h"
 #include "core/sampling/lloyd.h"
+#include "experiments/harness/atomic_file.h"
 #include "experiments/harness/experiment.h"
 #include "experiments/lab/coffee_vision.h"
 #include "policies/coffee_teacher.h"
@@ -56,7 +57,6 @@ constexpr double kAreaWidth_m = 0.594;     // A2, along W x
 constexpr double kAreaHeight_m = 0.42;     // along W y
 const Eigen::Vector3d kAreaCentre_W(0.0, -1.11, 0.75);  // on the table top (models/README.md)
 const Eigen::Vector3d kGrinder_W(-0.48, -1.11, 0.75);
-constexpr double kVisionRate_hz = 60.0;    // the thesis's vision rate (section 2.4)
 constexpr double kSampleRate_hz = 100.0;   // demonstrations
 
 enum class CoffeePolicy { kProMP, kTeacher };
@@ -254,13 +254,15 @@ vision::BallClassifier CoffeePouring::detector() const {
   return trained.emplace(key, trainCoffeeDetector(scene, rng)).first->second;
 }
 
+// Every cell's prepare() writes the same pattern, possibly two at once: each write is whole.
 void CoffeePouring::writePattern() const {
-  std::ofstream f(out_dir_ + "/pattern.csv");
+  std::ostringstream f;
   f << "name,x_m,y_m\n";
   for (int k = 0; k < 2 * kPositions; ++k) {
     f << (k < kPositions ? "T" : "V") << (k % kPositions + 1) << ',' << positions_(0, k) << ','
       << positions_(1, k) << '\n';
   }
+  writeFileAtomically(out_dir_ + "/pattern.csv", f.str());
 }
 
 void CoffeePouring::learn() {
