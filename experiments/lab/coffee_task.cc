@@ -132,6 +132,16 @@ double CoffeeTask::duration() const {
   return t.beans.duration_s + t.place.duration_s + t.grounds.duration_s + c_.settle_s;
 }
 
+CoffeeTask::Placement CoffeeTask::drawPlacement(double spread_m, std::mt19937_64& rng) const {
+  std::normal_distribution<double> n01(0.0, 1.0);
+  Placement at;
+  at.grinder_W = c_.grinder_W + spread_m * Eigen::Vector3d(n01(rng), n01(rng), 0.0);
+  at.machine_W = c_.machine_W + spread_m * Eigen::Vector3d(n01(rng), n01(rng), 0.0);
+  at.q_start = teacher_->startJoints();
+  for (int j = 0; j < sim::kArmDofs; ++j) at.q_start[j] += c_.start_sd_rad * n01(rng);
+  return at;
+}
+
 void CoffeeTask::learn() {
   std::array<std::vector<Demonstration>, kCoffeeSteps> demos;
   // Frame 7 of the arm (no task point): where each demonstration held the scoop at a target.
@@ -143,16 +153,13 @@ void CoffeeTask::learn() {
   for (int k = 0; k < c_.demos; ++k) {
     // Demonstration k depends on (demo_seed, k) only: more demos extend the same set.
     std::mt19937_64 rng = makeRng(c_.demo_seed, {0xC0FFEE, static_cast<std::uint64_t>(k)});
-    std::normal_distribution<double> n01(0.0, 1.0);
-    const Eigen::Vector3d grinder =
-        c_.grinder_W + c_.demo_spread_m * Eigen::Vector3d(n01(rng), n01(rng), 0.0);
-    const Eigen::Vector3d machine =
-        c_.machine_W + c_.demo_spread_m * Eigen::Vector3d(n01(rng), n01(rng), 0.0);
     // The demonstrator's arm rests a little differently each time, as the trials' does: without
     // it the primitives have no variance at phase 0 and joint-space conditioning on a start a
     // few hundredths of a radian off throws the weights far away.
-    policies::RobotJoints q_start = teacher_->startJoints();
-    for (int j = 0; j < sim::kArmDofs; ++j) q_start[j] += c_.start_sd_rad * n01(rng);
+    const Placement at = drawPlacement(c_.demo_spread_m, rng);
+    const Eigen::Vector3d& grinder = at.grinder_W;
+    const Eigen::Vector3d& machine = at.machine_W;
+    const policies::RobotJoints& q_start = at.q_start;
     const auto demo = teacher_->demonstrate(grinder + hopper_offset_, grinder + spout_offset_,
                                             machine + opening_offset_, q_start, rng);
     if (!demo) continue;
@@ -241,14 +248,9 @@ std::optional<std::vector<sim::DesiredJoints>> CoffeeTask::plan(int step, const 
 CoffeeTaskOutcome CoffeeTask::run(
     sim::CoffeeWorld& world, std::mt19937_64& rng,
     const std::function<void(const sim::CoffeeWorld&)>& after_step) const {
-  std::normal_distribution<double> n01(0.0, 1.0);
-  const Eigen::Vector3d grinder_W =
-      c_.grinder_W + c_.placement_sd_m * Eigen::Vector3d(n01(rng), n01(rng), 0.0);
-  const Eigen::Vector3d machine_W =
-      c_.machine_W + c_.placement_sd_m * Eigen::Vector3d(n01(rng), n01(rng), 0.0);
-  sim::ArmVector q_start = teacher_->startJoints();
-  for (int j = 0; j < sim::kArmDofs; ++j) q_start[j] += c_.start_sd_rad * n01(rng);
-  world.reset(q_start, machine_W, grinder_W, rng);
+  const Placement at = drawPlacement(c_.placement_sd_m, rng);
+  const Eigen::Vector3d& machine_W = at.machine_W;
+  world.reset(at.q_start, machine_W, at.grinder_W, rng);
   sim::CoffeeGrinder& grinder = *world.grinder();
   CoffeeTaskOutcome out;
   out.beans = world.numBeans();
@@ -256,7 +258,7 @@ CoffeeTaskOutcome CoffeeTask::run(
   const auto ball = observeMachineBall(c_.vision, world, rng);
   if (ball) out.report_error_mm = 1e3 * (*ball - world.machineBallPosition()).norm();
   const Targets targets{
-      grinder_W + hopper_offset_, grinder_W + spout_offset_,
+      at.grinder_W + hopper_offset_, at.grinder_W + spout_offset_,
       ball ? Eigen::Vector3d(*ball - ball_offset_ + opening_offset_) : Eigen::Vector3d::Zero()};
   out.planned = ball.has_value();
   sim::ArmController controller(world.model(), world.arm());

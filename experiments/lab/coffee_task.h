@@ -114,6 +114,13 @@ class CoffeeTask {
     double z;             // phase
     Eigen::Vector3d p_W;  // where the scoop's task point is held
   };
+  // Where the grinder and the machine stand and where the arm rests: the nominal places moved by
+  // spread_m (sd per table axis) and the teacher's start by start_sd_rad per joint.
+  struct Placement {
+    Eigen::Vector3d grinder_W, machine_W;
+    sim::ArmVector q_start;
+  };
+  Placement drawPlacement(double spread_m, std::mt19937_64& rng) const;
   // Step `step`'s targets at its conditioning phases for the objects at `t`.
   std::vector<Target> targetsOf(int step, const Targets& t) const;
   void learn();
